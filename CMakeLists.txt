@@ -1,0 +1,55 @@
+# qscope: top-level build. Layers only look down: cli -> serve/ui -> render -> store -> core.
+cmake_minimum_required(VERSION 3.25)
+project(qscope VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(QSCOPE_GUI "Build the render/ui/serve layers and their subcommands (needs OSMesa, ImGui)" ON)
+option(QSCOPE_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+option(QSCOPE_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(QSCOPE_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(QSCOPE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+# Flags every qscope target shares. Contraction off and no fast-math: the core must match
+# Gymnasium's float64 arithmetic to the last bit (GCC would otherwise fuse a*b+c into FMA).
+add_library(qscope_flags INTERFACE)
+target_compile_options(qscope_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off
+                                              -fno-fast-math)
+if(QSCOPE_NATIVE)
+  target_compile_options(qscope_flags INTERFACE -march=native)
+endif()
+if(QSCOPE_SANITIZE)
+  target_compile_options(qscope_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(qscope_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+add_subdirectory(src/core)
+add_subdirectory(src/store)
+if(QSCOPE_GUI)
+  foreach(layer render ui serve)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
+      add_subdirectory(src/${layer})
+    endif()
+  endforeach()
+endif()
+add_subdirectory(src/cli)
+
+if(QSCOPE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(QSCOPE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

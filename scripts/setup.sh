@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Installs every Debian package qscope needs (only the missing ones), then configures and
+# builds Release into build/. Safe to run again. Usage: scripts/setup.sh [--no-build]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+# Debian 12 packages, one per line with what needs them.
+PACKAGES=(
+  build-essential cmake pkg-config git   # toolchain
+  libeigen3-dev                          # core: nets
+  libcli11-dev                           # cli: command line
+  nlohmann-json3-dev                     # store: JSON metadata
+  catch2                                 # tests
+  libbenchmark-dev                       # benchmarks
+  python3 python3-numpy                  # benchmark peer (numpy) and test helpers
+  libosmesa6-dev libimgui-dev libstb-dev # render: off-screen GL, UI, PNG
+  fonts-dejavu-core                      # render: UI font
+  libvncserver-dev novnc                 # serve: VNC server, browser client
+  nodejs npm chromium                    # serve: browser test (playwright-core drives chromium)
+)
+EXTRA_PACKAGES_FILE=scripts/packages-extra.txt  # optional, one name per line
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ -f "$EXTRA_PACKAGES_FILE" ]; then
+  while read -r p; do
+    [ -z "$p" ] || [ "${p#\#}" != "$p" ] && continue
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done < "$EXTRA_PACKAGES_FILE"
+fi
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all Debian packages present"
+fi
+
+# npm packages for the browser test (no browser download: Debian's chromium is used)
+if [ -f package.json ] && command -v npm >/dev/null; then
+  if [ ! -d node_modules ] || [ package.json -nt node_modules ]; then
+    PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm install --no-audit --no-fund --loglevel=error
+    touch node_modules
+  fi
+fi
+
+[ "${1:-}" = "--no-build" ] && exit 0
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j"$(nproc)"
+echo "setup: built build/qscope"

@@ -1,0 +1,17 @@
+# The qscope executable: one file per subcommand, each registering itself with the dispatcher.
+# Numeric subcommands link only qscope_core and qscope_store; GUI ones are added with QSCOPE_GUI.
+set(QSCOPE_CLI_SOURCES
+  main.cpp
+  command.cpp
+  common.cpp
+  cmd_dataset.cpp
+  cmd_eval.cpp
+  cmd_slice.cpp
+)
+set(QSCOPE_CLI_GUI_SOURCES)
+add_executable(qscope ${QSCOPE_CLI_SOURCES})
+if(QSCOPE_GUI AND QSCOPE_CLI_GUI_SOURCES)
+  target_sources(qscope PRIVATE ${QSCOPE_CLI_GUI_SOURCES})
+endif()
+target_link_libraries(qscope PRIVATE qscope_core qscope_store CLI11::CLI11 qscope_flags)
+set_target_properties(qscope PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

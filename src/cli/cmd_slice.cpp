@@ -1,0 +1,98 @@
+// qscope slice: true Q-values of a policy along one state variable, written as CSV.
+#include <cstdio>
+#include <sstream>
+
+#include "cli/command.h"
+#include "cli/common.h"
+#include "core/slice.h"
+#include "store/atomic_file.h"
+
+namespace qscope::cli {
+namespace {
+
+struct SliceArgs {
+  PolicyArgs policy;
+  std::string sweep = "theta";
+  int points = 10000;
+  std::string fix = "x=0,x_dot=0,theta_dot=0";
+  std::string range;  // empty: the variable's default range
+  int horizon = 1000;
+  double gamma = 0.99;
+  int samples = 100;
+  uint64_t seed = 0;
+  int threads = 0;
+  std::string out;
+};
+
+void RunSlice(const SliceArgs& a) {
+  auto policy = BuildPolicy(a.policy);
+  SliceSpec spec;
+  if (!ParseStateVariable(a.sweep.c_str(), &spec.sweep)) {
+    throw UsageError("--sweep", a.sweep, "unknown state variable (x, x_dot, theta, theta_dot)");
+  }
+  bool assigned[4];
+  spec.fixed = ParseStateAssignments("--fix", a.fix, assigned);
+  if (assigned[static_cast<int>(spec.sweep)]) {
+    throw UsageError("--fix", a.fix, a.sweep + " is the swept variable and cannot be fixed");
+  }
+  if (a.points < 2) throw UsageError("--points", std::to_string(a.points), "need at least 2 points");
+  DefaultSweepRange(spec.sweep, &spec.lo, &spec.hi);
+  if (!a.range.empty()) ParseRange("--range", a.range, &spec.lo, &spec.hi);
+  spec.points = a.points;
+  if (a.horizon <= 0) throw UsageError("--horizon", std::to_string(a.horizon), "must be positive");
+  if (!(a.gamma > 0 && a.gamma <= 1)) throw UsageError("--gamma", FormatDouble(a.gamma), "must be in (0, 1]");
+  if (a.samples < 1) throw UsageError("--samples", std::to_string(a.samples), "must be at least 1");
+  if (a.threads < 0) throw UsageError("--threads", std::to_string(a.threads), "must be >= 0");
+  if (a.out.empty()) throw UsageError("--out is required");
+  RequireWritableFile("--out", a.out);
+
+  QValueOptions opt;
+  opt.horizon = a.horizon;
+  opt.gamma = a.gamma;
+  opt.samples = a.samples;
+  opt.seed = a.seed;
+  opt.num_threads = a.threads;
+  std::atomic<int64_t> done{0};
+  opt.lanes_done = &done;
+  const auto starts = SliceStarts(spec);
+  const bool stochastic = policy->IsStochastic();
+  const int64_t lanes = static_cast<int64_t>(starts.size()) * 2 * (stochastic ? a.samples : 1);
+  QValues q;
+  RunWithProgress("slice", lanes, done, [&] { q = ComputeQValues(*policy, starts, opt); });
+
+  std::ostringstream csv;
+  csv << a.sweep << ",q_left,q_right";
+  if (stochastic) csv << ",q_left_sem,q_right_sem";
+  csv << "\n";
+  for (size_t i = 0; i < starts.size(); ++i) {
+    csv << FormatDouble(StateComponent(starts[i], spec.sweep)) << ',' << FormatDouble(q.q_left[i])
+        << ',' << FormatDouble(q.q_right[i]);
+    if (stochastic) csv << ',' << FormatDouble(q.sem_left[i]) << ',' << FormatDouble(q.sem_right[i]);
+    csv << '\n';
+  }
+  WriteFileAtomic(a.out, csv.str());
+  std::printf("wrote %s: %d points of %s in [%s, %s], policy %s, K=%d, gamma=%s, %lld steps\n",
+              a.out.c_str(), a.points, a.sweep.c_str(), FormatDouble(spec.lo).c_str(),
+              FormatDouble(spec.hi).c_str(), policy->Describe().c_str(), a.horizon,
+              FormatDouble(a.gamma).c_str(), static_cast<long long>(q.total_steps));
+}
+
+const CommandRegistrar kRegistrar("slice", [](CLI::App& app) {
+  auto args = std::make_shared<SliceArgs>();
+  CLI::App* cmd = app.add_subcommand("slice", "True Q-values of a policy along one state variable, as CSV");
+  AddPolicyOptions(*cmd, args->policy);
+  cmd->add_option("--sweep", args->sweep, "State variable to sweep: x, x_dot, theta, theta_dot")->capture_default_str();
+  cmd->add_option("--points", args->points, "Number of points (numpy.linspace over the range)")->capture_default_str();
+  cmd->add_option("--fix", args->fix, "Values of the held variables, e.g. x=0,x_dot=0,theta_dot=0")->capture_default_str();
+  cmd->add_option("--range", args->range, "Sweep range LO:HI (default: +-threshold for x and theta, +-3 / +-3.5 for the velocities)");
+  cmd->add_option("--horizon", args->horizon, "Rollout horizon K")->capture_default_str();
+  cmd->add_option("--gamma", args->gamma, "Discount factor in (0, 1]")->capture_default_str();
+  cmd->add_option("--samples", args->samples, "Rollouts per point and action for epsilon-greedy policies")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed of the epsilon-greedy draws")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->capture_default_str();
+  cmd->add_option("--out", args->out, "Output CSV file")->required();
+  cmd->callback([args] { RunSlice(*args); });
+});
+
+}  // namespace
+}  // namespace qscope::cli

@@ -1,0 +1,166 @@
+#include "cli/common.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "cli/command.h"
+#include "store/atomic_file.h"
+
+namespace qscope::cli {
+namespace {
+
+bool ParseFiniteDouble(const std::string& text, double* out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+}  // namespace
+
+void AddPolicyOptions(CLI::App& cmd, PolicyArgs& args) {
+  cmd.add_option("--policy", args.name, "Policy: left (always push left) or anti-angle (push 1 iff theta > 0)")
+      ->capture_default_str();
+  cmd.add_option("--epsilon", args.epsilon, "Make the policy epsilon-greedy with this epsilon in [0, 1]")
+      ->capture_default_str();
+}
+
+std::shared_ptr<const Policy> BuildPolicy(const PolicyArgs& args) {
+  std::shared_ptr<const Policy> base;
+  if (args.name == "left") {
+    base = std::make_shared<PushLeftPolicy>();
+  } else if (args.name == "anti-angle") {
+    base = std::make_shared<AntiAnglePolicy>();
+  } else {
+    throw UsageError("--policy", args.name, "unknown policy (expected left or anti-angle)");
+  }
+  if (!(args.epsilon >= 0 && args.epsilon <= 1)) {
+    throw UsageError("--epsilon", FormatDouble(args.epsilon), "must be in [0, 1]");
+  }
+  if (args.epsilon > 0) return std::make_shared<EpsilonGreedyPolicy>(base, args.epsilon);
+  return base;
+}
+
+CartPoleState ParseStateAssignments(const std::string& flag, const std::string& text,
+                                    bool* assigned) {
+  CartPoleState s;
+  bool seen[4] = {false, false, false, false};
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos) {
+      throw UsageError(flag, text, "expected NAME=VALUE items separated by commas, got '" + item + "'");
+    }
+    const std::string key = item.substr(0, eq);
+    StateVariable v;
+    if (!ParseStateVariable(key.c_str(), &v)) {
+      throw UsageError(flag, text, "unknown state variable '" + key + "' (x, x_dot, theta, theta_dot)");
+    }
+    if (seen[static_cast<int>(v)]) throw UsageError(flag, text, "'" + key + "' given twice");
+    double value;
+    if (!ParseFiniteDouble(item.substr(eq + 1), &value)) {
+      throw UsageError(flag, text, "'" + item.substr(eq + 1) + "' is not a finite number");
+    }
+    seen[static_cast<int>(v)] = true;
+    StateComponent(s, v) = value;
+  }
+  if (assigned) {
+    for (int i = 0; i < 4; ++i) assigned[i] = seen[i];
+  }
+  return s;
+}
+
+void ParseRange(const std::string& flag, const std::string& text, double* lo, double* hi) {
+  const size_t colon = text.find(':');
+  double a, b;
+  if (colon == std::string::npos || !ParseFiniteDouble(text.substr(0, colon), &a) ||
+      !ParseFiniteDouble(text.substr(colon + 1), &b)) {
+    throw UsageError(flag, text, "expected LO:HI with two finite numbers");
+  }
+  if (!(a < b)) throw UsageError(flag, text, "empty or inverted range (need LO < HI)");
+  *lo = a;
+  *hi = b;
+}
+
+void RequireWritableFile(const std::string& flag, const std::string& path) {
+  try {
+    CheckWritable(path);
+  } catch (const StoreError& e) {
+    throw UsageError(flag, path, std::string("cannot write: ") + e.what());
+  }
+}
+
+std::string FormatDouble(double v) {
+  char buf[32];
+  for (int precision = 15; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+}  // namespace qscope::cli
+
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+namespace qscope::cli {
+
+void RunWithProgress(const std::string& label, int64_t total, std::atomic<int64_t>& done,
+                     const std::function<void()>& work) {
+  const char* env = std::getenv("QSCOPE_PROGRESS");
+  const bool show = (env && std::string(env) == "1") || ::isatty(STDERR_FILENO);
+  if (!show || total <= 0) {
+    work();
+    return;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  std::mutex m;
+  std::condition_variable cv;
+  bool finished = false;
+  auto print = [&](bool final_line) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const int64_t d = done.load();
+    const double frac = static_cast<double>(d) / total;
+    const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0;
+    std::fprintf(stderr, "\r%s: %lld/%lld (%.0f%%) %.1fs elapsed, %.1fs left%s", label.c_str(),
+                 static_cast<long long>(d), static_cast<long long>(total), 100 * frac, elapsed,
+                 eta, final_line ? "\n" : "   ");
+    std::fflush(stderr);
+  };
+  std::thread reporter([&] {
+    std::unique_lock<std::mutex> lock(m);
+    while (!cv.wait_for(lock, std::chrono::milliseconds(500), [&] { return finished; })) print(false);
+  });
+  try {
+    work();
+  } catch (...) {
+    {
+      std::lock_guard<std::mutex> lock(m);
+      finished = true;
+    }
+    cv.notify_all();
+    reporter.join();
+    std::fprintf(stderr, "\n");
+    throw;
+  }
+  {
+    std::lock_guard<std::mutex> lock(m);
+    finished = true;
+  }
+  cv.notify_all();
+  reporter.join();
+  print(true);
+}
+
+}  // namespace qscope::cli

@@ -1,0 +1,49 @@
+// Shared command-line pieces: policy selection, state parsing, validated numbers, output.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <string>
+
+#include "core/cartpole.h"
+#include "core/policy.h"
+
+namespace qscope::cli {
+
+// --policy NAME [--epsilon E]: the simple policies of the paper, optionally epsilon-greedy.
+struct PolicyArgs {
+  std::string name = "left";  // left | anti-angle
+  double epsilon = 0;         // > 0 wraps the policy in epsilon-greedy
+};
+
+void AddPolicyOptions(CLI::App& cmd, PolicyArgs& args);
+// Builds the policy; throws UsageError naming the flag for unknown names or bad epsilon.
+std::shared_ptr<const Policy> BuildPolicy(const PolicyArgs& args);
+
+// Parses "x=0,x_dot=0.1,theta_dot=0" (any subset of the four names, each at most once).
+// Unnamed variables are 0. Throws UsageError naming `flag`.
+CartPoleState ParseStateAssignments(const std::string& flag, const std::string& text,
+                                    bool* assigned = nullptr);
+
+// Parses "LO:HI" with LO < HI, both finite. Throws UsageError naming `flag`.
+void ParseRange(const std::string& flag, const std::string& text, double* lo, double* hi);
+
+// Fails with a UsageError naming `flag` when the file cannot be created.
+void RequireWritableFile(const std::string& flag, const std::string& path);
+
+// Shortest text that reads back to the same double.
+std::string FormatDouble(double v);
+
+}  // namespace qscope::cli
+
+#include <atomic>
+#include <functional>
+
+namespace qscope::cli {
+
+// Runs `work` while a background thread prints "label: done/total (pct) eta" to stderr about
+// twice a second (only when stderr is a terminal or QSCOPE_PROGRESS=1), then a final line.
+void RunWithProgress(const std::string& label, int64_t total, std::atomic<int64_t>& done,
+                     const std::function<void()>& work);
+
+}  // namespace qscope::cli
