@@ -1,0 +1,108 @@
+// The off-screen frame driver: an OSMesa (llvmpipe) OpenGL 3.3 core context, Dear ImGui 1.86
+// with its OpenGL3 backend, a fixed time step, queued input and captures to RGBA/PNG.
+//
+// Use from one thread (the render thread); only the InputQueue may be fed from other threads.
+//
+//   qscope::render::FrameDriver driver({.width = 1600, .height = 1000});
+//   driver.input().PushClick(100, 200);          // any thread
+//   driver.Frame([&] { app.Draw(); });           // render thread: one ImGui frame
+//   if (driver.Capture()) { /* pixels changed since the previous Capture */ }
+//   const RgbaImage& img = driver.image();       // right way up, opaque
+//
+// Typical loop of an interactive host (VNC): while (running) { wait for input or
+// driver.WantsFrame(); driver.Frame(draw); if (driver.Capture()) push driver.changed_rect(); }
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "render/image.h"
+#include "render/input_queue.h"
+
+namespace qscope::render {
+
+// Raised for context, font or shader problems; the message says what and where.
+class RenderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct FrameDriverOptions {
+  int width = 1600;                   // image size in pixels
+  int height = 1000;
+  double time_step = 1.0 / 60.0;      // seconds per frame fed to ImGui (fixed, reproducible)
+  float base_font_px = 16.0f;         // font size at the reference size 1600x1000
+  std::string font_path;              // empty: FindFont() (Debian DejaVu, then assets/)
+  bool dark_style = false;            // ImGui dark colours; default light (paper-like)
+};
+
+// UI scale for an image size: 1 at 1600x1000, proportional to the smaller relative side, so a
+// 3200x2000 export has twice the font size (crisp, not blown up). Clamped to [0.5, 4].
+float UiScaleForSize(int width, int height);
+
+// The TrueType font: $QSCOPE_FONT, /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf, then
+// assets/fonts/DejaVuSans.ttf (source tree, or next to the executable). Throws RenderError
+// listing the places looked at when none exists.
+std::string FindFont();
+
+class FrameDriver {
+ public:
+  explicit FrameDriver(const FrameDriverOptions& options = {});
+  ~FrameDriver();
+  FrameDriver(const FrameDriver&) = delete;
+  FrameDriver& operator=(const FrameDriver&) = delete;
+
+  // Thread-safe input for the next frames.
+  InputQueue& input() { return input_; }
+
+  // Runs one ImGui frame: applies one frame's worth of queued input (including resizes),
+  // calls `draw` between ImGui::NewFrame() and ImGui::Render(), and renders into the
+  // off-screen buffer. `draw` may call ImGui and any GL through the render helpers.
+  void Frame(const std::function<void()>& draw);
+
+  // Runs `frames` frames (new windows and tooltips appear only on their second frame; 3 is
+  // enough for a still scene), then captures.
+  void Settle(const std::function<void()>& draw, int frames = 3);
+
+  // Reads the current frame into image(): rows flipped to top-down, alpha forced to 255.
+  // Returns true when the pixels differ from the previous capture (always true the first
+  // time or after a resize); changed_rect() then bounds the difference.
+  bool Capture();
+  const RgbaImage& image() const { return image_; }
+  PixelRect changed_rect() const { return changed_rect_; }
+
+  // Captures after Settle() and writes a PNG.
+  void Screenshot(const std::function<void()>& draw, const std::string& png_path, int frames = 3);
+
+  // True when a frame should be rendered: input is queued, a resize is pending, or frames are
+  // owed after recent input (ImGui needs a few frames to settle hover/animations) or requested.
+  bool WantsFrame() const;
+  // Asks for `frames` more frames (e.g. a background result arrived). Thread-safe.
+  void RequestFrames(int frames = 2);
+
+  // Resizes the image (also reached through an InputEvent::Resize). Rebuilds the font when
+  // the UI scale changes.
+  void Resize(int width, int height);
+  int width() const;
+  int height() const;
+  float ui_scale() const;  // UiScaleForSize of the current size
+  // The large font (1.3x) for plot titles at the current scale, as ImFont* (void* keeps imgui.h
+  // out of this header); the regular font is ImGui's default.
+  void* title_font() const;
+
+  // Frames run so far and the simulated time (frames * time_step).
+  long frame_count() const;
+  double time() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  InputQueue input_;
+  RgbaImage image_;
+  RgbaImage previous_;
+  PixelRect changed_rect_;
+};
+
+}  // namespace qscope::render
