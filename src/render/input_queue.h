@@ -43,6 +43,7 @@ struct InputEvent {
     kKey,          // key, down
     kChar,         // codepoint: a typed Unicode character
     kResize,       // width, height: new image size in pixels
+    kFrameBreak,   // nothing; ends this frame's events (scripts use it to spread moves over frames)
   };
   Type type = Type::kMouseMove;
   float x = 0, y = 0;
@@ -60,6 +61,7 @@ struct InputEvent {
   static InputEvent KeyChange(Key key, bool down);
   static InputEvent Char(uint32_t codepoint);
   static InputEvent Resize(int width, int height);
+  static InputEvent FrameBreak();
   // True for the state changes ImGui 1.86 can only see one of per frame.
   bool IsStateChange() const { return type == Type::kMouseButton || type == Type::kKey; }
 };
@@ -70,11 +72,11 @@ class InputQueue {
   void Push(const InputEvent& event);
   // Convenience: move there, press, (next frame) release.
   void PushClick(float x, float y, int button = 0);
-  // Press at (x0, y0), move in `steps` steps to (x1, y1), release.
+  // Press at (x0, y0), move in `steps` steps (one per frame) to (x1, y1), release.
   void PushDrag(float x0, float y0, float x1, float y1, int button = 0, int steps = 8);
 
   // Removes and returns the events for one frame: all events up to and including the first
-  // state change (button or key). Events after it stay queued for later frames.
+  // state change (button or key), resize or frame break. The rest stay queued for later frames.
   std::vector<InputEvent> PopFrame();
 
   bool Empty() const;

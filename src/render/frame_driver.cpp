@@ -1,0 +1,237 @@
+#include "render/frame_driver.h"
+
+#include <GL/osmesa.h>
+#include <imgui.h>
+#include <imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <vector>
+
+#include "render/gl.h"
+#include "render/paths.h"
+
+namespace qscope::render {
+
+float UiScaleForSize(int width, int height) {
+  const float s = std::min(width / 1600.0f, height / 1000.0f);
+  return std::clamp(s, 0.5f, 4.0f);
+}
+
+std::string FindFont() {
+  std::vector<std::string> tried;
+  if (const char* env = std::getenv("QSCOPE_FONT"); env && *env) {
+    tried.emplace_back(env);
+    if (std::ifstream(env).good()) return env;
+  }
+  const std::string system_font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+  tried.push_back(system_font);
+  if (std::ifstream(system_font).good()) return system_font;
+  std::string path = FindDataFile("assets", "QSCOPE_ASSET_DIR", "fonts/DejaVuSans.ttf", &tried);
+  if (!path.empty()) return path;
+  std::string msg = "no TrueType font found (looked at";
+  for (const auto& t : tried) msg += " " + t;
+  throw RenderError(msg + "); install fonts-dejavu-core or set QSCOPE_FONT");
+}
+
+struct FrameDriver::Impl {
+  FrameDriverOptions options;
+  OSMesaContext context = nullptr;
+  std::vector<uint8_t> buffer;  // OSMesa's colour buffer, rows bottom-up
+  int width = 0, height = 0;
+  float scale = 0;
+  std::string font_path;
+  ImGuiContext* imgui = nullptr;
+  ImFont* title_font = nullptr;
+  long frames = 0;
+  std::atomic<int> frames_owed{2};
+  bool mouse_down[5] = {};
+  ImVec2 mouse_pos{-FLT_MAX, -FLT_MAX};
+
+  void MakeCurrent() {
+    if (!OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, width, height)) {
+      throw RenderError("OSMesaMakeCurrent failed for " + std::to_string(width) + "x" + std::to_string(height));
+    }
+  }
+
+  void BuildFonts() {
+    ImGuiIO& io = ImGui::GetIO();
+    io.Fonts->Clear();
+    ImFontConfig config;
+    config.OversampleH = 2;
+    config.OversampleV = 1;
+    const float px = std::round(options.base_font_px * scale);
+    io.FontDefault = io.Fonts->AddFontFromFileTTF(font_path.c_str(), px, &config);
+    title_font = io.Fonts->AddFontFromFileTTF(font_path.c_str(), std::round(px * 1.3f), &config);
+    if (!io.FontDefault || !title_font) throw RenderError(font_path + ": cannot load TrueType font");
+    ImGuiStyle style;
+    if (options.dark_style) ImGui::StyleColorsDark(&style);
+    else ImGui::StyleColorsLight(&style);
+    style.ScaleAllSizes(scale);
+    ImGui::GetStyle() = style;
+  }
+
+  void SetSize(int w, int h) {
+    if (w < 1 || h < 1 || w > 16384 || h > 16384) {
+      throw RenderError("image size " + std::to_string(w) + "x" + std::to_string(h) + " out of range 1..16384");
+    }
+    width = w;
+    height = h;
+    buffer.assign(static_cast<size_t>(w) * h * 4, 0);
+    MakeCurrent();
+    ImGui::GetIO().DisplaySize = ImVec2(static_cast<float>(w), static_cast<float>(h));
+    const float s = UiScaleForSize(w, h);
+    if (s != scale) {
+      scale = s;
+      BuildFonts();
+      if (frames > 0) {  // the backend exists: rebuild its font texture
+        ImGui_ImplOpenGL3_DestroyFontsTexture();
+        ImGui_ImplOpenGL3_CreateFontsTexture();
+      }
+    }
+    frames_owed = std::max(frames_owed.load(), 2);
+  }
+
+  void Apply(const InputEvent& e) {
+    ImGuiIO& io = ImGui::GetIO();
+    switch (e.type) {
+      case InputEvent::Type::kMouseMove: mouse_pos = ImVec2(e.x, e.y); break;
+      case InputEvent::Type::kMouseLeave: mouse_pos = ImVec2(-FLT_MAX, -FLT_MAX); break;
+      case InputEvent::Type::kMouseButton:
+        if (e.button >= 0 && e.button < 5) mouse_down[e.button] = e.down;
+        break;
+      case InputEvent::Type::kWheel:
+        io.MouseWheel += e.wheel_y;
+        io.MouseWheelH += e.wheel_x;
+        break;
+      case InputEvent::Type::kKey: {
+        const int k = static_cast<int>(e.key);
+        if (k > 0 && k < static_cast<int>(Key::kCount)) io.KeysDown[k] = e.down;
+        break;
+      }
+      case InputEvent::Type::kChar: io.AddInputCharacter(e.codepoint); break;
+      case InputEvent::Type::kResize: SetSize(e.width, e.height); break;
+      case InputEvent::Type::kFrameBreak: break;
+    }
+    auto down = [&](Key k) { return io.KeysDown[static_cast<int>(k)]; };
+    io.KeyCtrl = down(Key::kLeftCtrl) || down(Key::kRightCtrl);
+    io.KeyShift = down(Key::kLeftShift) || down(Key::kRightShift);
+    io.KeyAlt = down(Key::kLeftAlt) || down(Key::kRightAlt);
+    io.KeySuper = down(Key::kLeftSuper) || down(Key::kRightSuper);
+  }
+};
+
+FrameDriver::FrameDriver(const FrameDriverOptions& options) : impl_(std::make_unique<Impl>()) {
+  Impl& d = *impl_;
+  d.options = options;
+  d.font_path = options.font_path.empty() ? FindFont() : options.font_path;
+  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
+                         OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  d.context = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (!d.context) throw RenderError("OSMesa: cannot create an OpenGL 3.3 core context");
+  IMGUI_CHECKVERSION();
+  d.imgui = ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;  // state comes from scenes, never from imgui.ini
+  io.LogFilename = nullptr;
+  io.BackendPlatformName = "qscope_frame_driver";
+  io.ConfigFlags |= ImGuiConfigFlags_NavEnableKeyboard;
+  const std::pair<ImGuiKey, Key> key_map[] = {
+      {ImGuiKey_Tab, Key::kTab}, {ImGuiKey_LeftArrow, Key::kLeft}, {ImGuiKey_RightArrow, Key::kRight},
+      {ImGuiKey_UpArrow, Key::kUp}, {ImGuiKey_DownArrow, Key::kDown}, {ImGuiKey_PageUp, Key::kPageUp},
+      {ImGuiKey_PageDown, Key::kPageDown}, {ImGuiKey_Home, Key::kHome}, {ImGuiKey_End, Key::kEnd},
+      {ImGuiKey_Insert, Key::kInsert}, {ImGuiKey_Delete, Key::kDelete}, {ImGuiKey_Backspace, Key::kBackspace},
+      {ImGuiKey_Space, Key::kSpace}, {ImGuiKey_Enter, Key::kEnter}, {ImGuiKey_Escape, Key::kEscape},
+      {ImGuiKey_KeyPadEnter, Key::kKeypadEnter}, {ImGuiKey_A, Key::kA}, {ImGuiKey_C, Key::kC},
+      {ImGuiKey_V, Key::kV}, {ImGuiKey_X, Key::kX}, {ImGuiKey_Y, Key::kY}, {ImGuiKey_Z, Key::kZ}};
+  for (const auto& [imgui_key, key] : key_map) io.KeyMap[imgui_key] = static_cast<int>(key);
+  d.buffer.assign(4, 0);
+  d.width = d.height = 1;
+  d.MakeCurrent();
+  d.SetSize(options.width, options.height);
+  if (!ImGui_ImplOpenGL3_Init("#version 330 core")) throw RenderError("ImGui OpenGL3 backend: init failed");
+}
+
+FrameDriver::~FrameDriver() {
+  Impl& d = *impl_;
+  if (d.imgui) {
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui::DestroyContext(d.imgui);
+  }
+  if (d.context) OSMesaDestroyContext(d.context);
+}
+
+void FrameDriver::Frame(const std::function<void()>& draw) {
+  Impl& d = *impl_;
+  ImGui::SetCurrentContext(d.imgui);
+  const std::vector<InputEvent> events = input_.PopFrame();
+  for (const InputEvent& e : events) d.Apply(e);
+  if (!events.empty()) d.frames_owed = std::max(d.frames_owed.load(), 3);
+  ImGuiIO& io = ImGui::GetIO();
+  io.MousePos = d.mouse_pos;
+  for (int b = 0; b < 5; ++b) io.MouseDown[b] = d.mouse_down[b];
+  io.DeltaTime = static_cast<float>(d.options.time_step);
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui::NewFrame();
+  if (draw) draw();
+  ImGui::Render();
+  glViewport(0, 0, d.width, d.height);
+  const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
+  glClearColor(bg.x, bg.y, bg.z, 1.0f);  // alpha 1: PNGs must be opaque
+  glClear(GL_COLOR_BUFFER_BIT);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  ++d.frames;
+  if (d.frames_owed > 0) --d.frames_owed;
+}
+
+void FrameDriver::Settle(const std::function<void()>& draw, int frames) {
+  for (int i = 0; i < std::max(1, frames); ++i) Frame(draw);
+  Capture();
+}
+
+bool FrameDriver::Capture() {
+  Impl& d = *impl_;
+  glFinish();
+  std::swap(previous_, image_);
+  image_.width = d.width;
+  image_.height = d.height;
+  image_.pixels.resize(d.buffer.size());
+  const size_t row = static_cast<size_t>(d.width) * 4;
+  for (int y = 0; y < d.height; ++y) {
+    std::memcpy(&image_.pixels[y * row], &d.buffer[(d.height - 1 - y) * row], row);
+  }
+  for (size_t i = 3; i < image_.pixels.size(); i += 4) image_.pixels[i] = 255;
+  changed_rect_ = ChangedRect(previous_, image_);
+  return !changed_rect_.Empty();
+}
+
+void FrameDriver::Screenshot(const std::function<void()>& draw, const std::string& png_path, int frames) {
+  Settle(draw, frames);
+  WritePng(png_path, image_);
+}
+
+bool FrameDriver::WantsFrame() const { return !input_.Empty() || impl_->frames_owed > 0; }
+
+void FrameDriver::RequestFrames(int frames) {
+  int owed = impl_->frames_owed.load();
+  while (owed < frames && !impl_->frames_owed.compare_exchange_weak(owed, frames)) {
+  }
+}
+
+void FrameDriver::Resize(int width, int height) {
+  ImGui::SetCurrentContext(impl_->imgui);
+  impl_->SetSize(width, height);
+}
+int FrameDriver::width() const { return impl_->width; }
+int FrameDriver::height() const { return impl_->height; }
+float FrameDriver::ui_scale() const { return impl_->scale; }
+void* FrameDriver::title_font() const { return impl_->title_font; }
+long FrameDriver::frame_count() const { return impl_->frames; }
+double FrameDriver::time() const { return impl_->frames * impl_->options.time_step; }
+
+}  // namespace qscope::render
