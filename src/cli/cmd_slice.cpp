@@ -60,17 +60,25 @@ void RunSlice(const SliceArgs& a) {
   QValues q;
   RunWithProgress("slice", lanes, done, [&] { q = ComputeQValues(*policy, starts, opt); });
 
-  std::ostringstream csv;
-  csv << a.sweep << ",q_left,q_right";
-  if (stochastic) csv << ",q_left_sem,q_right_sem";
-  csv << "\n";
+  std::string csv = a.sweep + ",q_left,q_right" + (stochastic ? ",q_left_sem,q_right_sem" : "") + "\n";
+  csv.reserve(csv.size() + starts.size() * (stochastic ? 100 : 60));
+  char line[5 * 33];
   for (size_t i = 0; i < starts.size(); ++i) {
-    csv << FormatDouble(StateComponent(starts[i], spec.sweep)) << ',' << FormatDouble(q.q_left[i])
-        << ',' << FormatDouble(q.q_right[i]);
-    if (stochastic) csv << ',' << FormatDouble(q.sem_left[i]) << ',' << FormatDouble(q.sem_right[i]);
-    csv << '\n';
+    char* p = AppendDouble(line, StateComponent(starts[i], spec.sweep));
+    *p++ = ',';
+    p = AppendDouble(p, q.q_left[i]);
+    *p++ = ',';
+    p = AppendDouble(p, q.q_right[i]);
+    if (stochastic) {
+      *p++ = ',';
+      p = AppendDouble(p, q.sem_left[i]);
+      *p++ = ',';
+      p = AppendDouble(p, q.sem_right[i]);
+    }
+    *p++ = '\n';
+    csv.append(line, p);
   }
-  WriteFileAtomic(a.out, csv.str());
+  WriteFileAtomic(a.out, csv);
   std::printf("wrote %s: %d points of %s in [%s, %s], policy %s, K=%d, gamma=%s, %lld steps\n",
               a.out.c_str(), a.points, a.sweep.c_str(), FormatDouble(spec.lo).c_str(),
               FormatDouble(spec.hi).c_str(), policy->Describe().c_str(), a.horizon,

@@ -1,5 +1,6 @@
 #include "cli/common.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -97,11 +98,12 @@ void RequireWritableFile(const std::string& flag, const std::string& path) {
 
 std::string FormatDouble(double v) {
   char buf[32];
-  for (int precision = 15; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
+  return std::string(buf, AppendDouble(buf, v));
+}
+
+char* AppendDouble(char* out, double v) {
+  // shortest round-trip representation (Ryu-style, in libstdc++ since GCC 11)
+  return std::to_chars(out, out + 32, v).ptr;
 }
 
 }  // namespace qscope::cli

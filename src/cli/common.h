@@ -33,6 +33,8 @@ void RequireWritableFile(const std::string& flag, const std::string& path);
 
 // Shortest text that reads back to the same double.
 std::string FormatDouble(double v);
+// Writes the same text at `out` (room for 32 chars) and returns the end; for bulk CSV output.
+char* AppendDouble(char* out, double v);
 
 }  // namespace qscope::cli
 

@@ -50,6 +50,29 @@ double Reward(const CartPoleState& next) {
   return (1 - std::pow(next.x / 2.4, e) + 1 - std::pow(next.theta / 0.2095, e)) / 2;
 }
 
+void StepBatchWithTrig(int n, double* __restrict x, double* __restrict x_dot,
+                       double* __restrict theta, double* __restrict theta_dot,
+                       const uint8_t* __restrict action, const double* __restrict sin_theta,
+                       const double* __restrict cos_theta) {
+  for (int i = 0; i < n; ++i) {
+    StepWithTrig(x[i], x_dot[i], theta[i], theta_dot[i], action[i], sin_theta[i], cos_theta[i]);
+  }
+}
+
+int AccumulateRewards(int n, const double* __restrict x, const double* __restrict theta,
+                      double discount, double* __restrict discounted,
+                      double* __restrict undiscounted, uint8_t* __restrict terminal) {
+  int num_terminal = 0;
+  for (int i = 0; i < n; ++i) {
+    const double r = PaperReward(x[i], theta[i]);
+    discounted[i] = discounted[i] + discount * r;
+    undiscounted[i] = undiscounted[i] + r;
+    terminal[i] = IsTerminalMask(x[i], theta[i]);
+    num_terminal += terminal[i];
+  }
+  return num_terminal;
+}
+
 CartPoleState Step(const CartPoleState& s, int action) {
   CartPoleState n = s;
   StepInPlace(n.x, n.x_dot, n.theta, n.theta_dot, action);

@@ -55,6 +55,11 @@ inline bool IsTerminal(double x, double theta) {
          theta > kThetaThreshold;
 }
 inline bool IsTerminal(const CartPoleState& s) { return IsTerminal(s.x, s.theta); }
+// The same test without branches (1 = terminal), for vectorised loops.
+inline uint8_t IsTerminalMask(double x, double theta) {
+  return static_cast<uint8_t>((x < -kXThreshold) | (x > kXThreshold) | (theta < -kThetaThreshold) |
+                              (theta > kThetaThreshold));
+}
 
 // One Euler step under action 0 (push left) or 1 (push right). Defined inline in
 // cartpole_step.h for the hot loops; this is the out-of-line entry point.

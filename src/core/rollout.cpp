@@ -18,7 +18,8 @@ struct BlockState {
   std::vector<double> x, x_dot, theta, theta_dot, discounted, undiscounted;
   std::vector<float> ox, ox_dot, otheta, otheta_dot;
   std::vector<int32_t> lane;  // index into the job's lanes
-  std::vector<uint8_t> action;
+  std::vector<uint8_t> action, terminal;
+  std::vector<double> sin_theta, cos_theta;
   std::vector<Rng> rng;
   // gather buffers for the first step, where only some lanes ask the policy
   std::vector<float> gx, gx_dot, gtheta, gtheta_dot;
@@ -28,7 +29,8 @@ struct BlockState {
 
   explicit BlockState(int n)
       : x(n), x_dot(n), theta(n), theta_dot(n), discounted(n), undiscounted(n), ox(n),
-        ox_dot(n), otheta(n), otheta_dot(n), lane(n), action(n), rng(n), gx(n), gx_dot(n),
+        ox_dot(n), otheta(n), otheta_dot(n), lane(n), action(n), terminal(n), sin_theta(n),
+        cos_theta(n), rng(n), gx(n), gx_dot(n),
         gtheta(n), gtheta_dot(n), gaction(n), grng(n), gindex(n) {}
 };
 
@@ -85,27 +87,29 @@ void RunBlock(const Policy& policy, const std::vector<RolloutLane>& lanes, int b
                  b.action.data(), stochastic ? b.rng.data() : nullptr);
     }
     const double d = discount[k];
+    // libm trig first, then the branch-free arithmetic vectorised across lanes
+    StepBatch(n, b.x.data(), b.x_dot.data(), b.theta.data(), b.theta_dot.data(), b.action.data(),
+              b.sin_theta.data(), b.cos_theta.data());
+    const int num_terminal = AccumulateRewards(n, b.x.data(), b.theta.data(), d,
+                                               b.discounted.data(), b.undiscounted.data(),
+                                               b.terminal.data());
+    if (num_terminal == 0) continue;
     int w = 0;
     for (int i = 0; i < n; ++i) {
-      double x = b.x[i], x_dot = b.x_dot[i], theta = b.theta[i], theta_dot = b.theta_dot[i];
-      StepInPlace(x, x_dot, theta, theta_dot, b.action[i]);
-      const double r = PaperReward(x, theta);
-      const double disc = b.discounted[i] + d * r;
-      const double undisc = b.undiscounted[i] + r;
-      if (IsTerminal(x, theta)) {
+      if (b.terminal[i]) {
         RolloutOutcome& o = outcomes[b.lane[i]];
-        o.discounted_return = disc;
-        o.undiscounted_return = undisc;
+        o.discounted_return = b.discounted[i];
+        o.undiscounted_return = b.undiscounted[i];
         o.steps = k + 1;
         o.terminated = true;
         continue;
       }
-      b.x[w] = x;
-      b.x_dot[w] = x_dot;
-      b.theta[w] = theta;
-      b.theta_dot[w] = theta_dot;
-      b.discounted[w] = disc;
-      b.undiscounted[w] = undisc;
+      b.x[w] = b.x[i];
+      b.x_dot[w] = b.x_dot[i];
+      b.theta[w] = b.theta[i];
+      b.theta_dot[w] = b.theta_dot[i];
+      b.discounted[w] = b.discounted[i];
+      b.undiscounted[w] = b.undiscounted[i];
       b.lane[w] = b.lane[i];
       if (stochastic) b.rng[w] = b.rng[i];
       ++w;

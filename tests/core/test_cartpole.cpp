@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cstring>
 #include <limits>
+#include <vector>
 
 #include "core/cartpole.h"
 #include "core/evaluate.h"
@@ -123,4 +124,37 @@ TEST_CASE("reset states are uniform in [-0.05, 0.05] and seeded", "[core][cartpo
   // a prefix does not depend on how many states are drawn
   const auto prefix = qscope::SampleResetStates(10, 7);
   for (size_t i = 0; i < prefix.size(); ++i) CHECK(SameState(prefix[i], a[i]));
+}
+
+TEST_CASE("sincos returns the bits of sin and cos", "[core][cartpole]") {
+  // the hot loops call sincos; Gymnasium calls np.sin and np.cos (libm's sin and cos)
+  int mismatches = 0;
+  for (int i = 0; i <= 400000; ++i) {
+    for (double scale : {0.25, 4.0, 100.0}) {
+      volatile double theta = scale * (i / 200000.0 - 1.0);
+      double s, c;
+      qscope::SinCos(theta, &s, &c);
+      const double s_ref = std::sin(theta), c_ref = std::cos(theta);
+      mismatches += !SameBits(s, s_ref) || !SameBits(c, c_ref);
+    }
+  }
+  CHECK(mismatches == 0);
+}
+
+TEST_CASE("the batched step equals the scalar step bit for bit", "[core][cartpole]") {
+  const Csv csv = ReadCsv(ReferencePath("cartpole_steps.csv"));
+  const int n = static_cast<int>(csv.rows.size());
+  std::vector<double> x(n), xd(n), th(n), thd(n), sn(n), cs(n);
+  std::vector<uint8_t> a(n);
+  for (int i = 0; i < n; ++i) {
+    const CartPoleState s = StateAt(csv, i, "");
+    x[i] = s.x, xd[i] = s.x_dot, th[i] = s.theta, thd[i] = s.theta_dot;
+    a[i] = static_cast<uint8_t>(csv.At(i, "action"));
+  }
+  qscope::StepBatch(n, x.data(), xd.data(), th.data(), thd.data(), a.data(), sn.data(), cs.data());
+  int mismatches = 0;
+  for (int i = 0; i < n; ++i) {
+    mismatches += !SameState({x[i], xd[i], th[i], thd[i]}, StateAt(csv, i, "next_"));
+  }
+  CHECK(mismatches == 0);
 }
