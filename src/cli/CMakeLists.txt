@@ -7,6 +7,8 @@ set(QSCOPE_CLI_SOURCES
   cmd_dataset.cpp
   cmd_eval.cpp
   cmd_slice.cpp
+  train_common.cpp
+  cmd_train.cpp
 )
 set(QSCOPE_CLI_GUI_SOURCES)
 add_executable(qscope ${QSCOPE_CLI_SOURCES})

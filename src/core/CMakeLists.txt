@@ -8,6 +8,11 @@ add_library(qscope_core STATIC
   qnet_kernel.cpp
   rollout.cpp
   slice.cpp
+  mlp.cpp
+  adam.cpp
+  train.cpp
+  model.cpp
+  nfq.cpp
 )
 target_include_directories(qscope_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(qscope_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE qscope_flags)

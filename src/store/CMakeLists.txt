@@ -3,5 +3,6 @@ add_library(qscope_store STATIC
   atomic_file.cpp
   dataset_io.cpp
   npy.cpp
+  run_dir.cpp
 )
 target_link_libraries(qscope_store PUBLIC qscope_core nlohmann_json::nlohmann_json PRIVATE qscope_flags)

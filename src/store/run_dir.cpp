@@ -1,0 +1,500 @@
+#include "store/run_dir.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/version.h"
+#include "store/atomic_file.h"
+#include "store/dataset_io.h"
+#include "store/npy.h"
+
+namespace qscope {
+namespace {
+
+using nlohmann::json;
+
+std::string Pad(int v, int width = 4) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%0*d", width, v);
+  return buf;
+}
+
+json ParseJsonFile(const std::string& path) {
+  const std::string text = ReadFile(path);
+  try {
+    json j = json::parse(text);
+    if (!j.is_object()) throw StoreError(path + ": not a JSON object");
+    return j;
+  } catch (const json::exception& e) {
+    throw StoreError(path + ": not valid JSON (truncated or foreign file?): " + e.what());
+  }
+}
+
+// Typed field access with errors naming the file and the field.
+template <typename T>
+T Field(const json& j, const char* key, const std::string& file) {
+  if (!j.contains(key)) throw StoreError(file + ": missing field \"" + key + "\"");
+  try {
+    return j.at(key).get<T>();
+  } catch (const json::exception&) {
+    throw StoreError(file + ": field \"" + key + "\" has the wrong type");
+  }
+}
+
+void CheckKind(const json& j, const char* kind, const std::string& file) {
+  if (!j.contains("kind") || !j["kind"].is_string() || j["kind"].get<std::string>() != kind) {
+    throw StoreError(file + ": not a " + kind + " file (\"kind\" is missing or different)");
+  }
+  if (Field<int>(j, "format_version", file) != kFormatVersion) {
+    throw StoreError(file + ": unsupported format_version (this qscope reads " +
+                     std::to_string(kFormatVersion) + ")");
+  }
+}
+
+json EvalToJson(const EvaluationSummary& s) {
+  return {{"num_episodes", s.num_episodes}, {"max_steps", s.max_steps},
+          {"mean_return", s.mean_return},   {"std_return", s.std_return},
+          {"min_return", s.min_return},     {"max_return", s.max_return},
+          {"mean_length", s.mean_length},   {"fraction_full", s.fraction_full},
+          {"successful", s.successful}};
+}
+
+EvaluationSummary EvalFromJson(const json& parent, const std::string& file) {
+  const json e = Field<json>(parent, "eval", file);
+  EvaluationSummary s;
+  s.num_episodes = Field<int>(e, "num_episodes", file);
+  s.max_steps = Field<int>(e, "max_steps", file);
+  s.mean_return = Field<double>(e, "mean_return", file);
+  s.std_return = Field<double>(e, "std_return", file);
+  s.min_return = Field<double>(e, "min_return", file);
+  s.max_return = Field<double>(e, "max_return", file);
+  s.mean_length = Field<double>(e, "mean_length", file);
+  s.fraction_full = Field<double>(e, "fraction_full", file);
+  s.successful = Field<bool>(e, "successful", file);
+  return s;
+}
+
+json FitToJson(const FitRecord& f) {
+  return {{"epochs", f.epochs},     {"best_epoch", f.best_epoch}, {"best_val", f.best_val},
+          {"hit_cap", f.hit_cap},   {"fit_seed", f.fit_seed},
+          {"final_train_loss", f.train_curve.empty() ? 0.0 : f.train_curve.back()}};
+}
+
+// Writes the fit's files into `dir`; the JSON summary goes into the caller's record file.
+void WriteFitFiles(const std::string& dir, const FitRecord& f) {
+  WriteNet(dir, "", f.net);
+  const int64_t e = static_cast<int64_t>(f.train_curve.size());
+  WriteNpy(dir + "/train_curve.npy", MakeNpy(f.train_curve, {e}));
+  WriteNpy(dir + "/val_curve.npy", MakeNpy(f.val_curve, {e}));
+}
+
+FitRecord ReadFit(const std::string& dir, const json& j, const std::string& file, int hidden) {
+  const json f = Field<json>(j, "fit", file);
+  FitRecord r;
+  r.epochs = Field<int>(f, "epochs", file);
+  r.best_epoch = Field<int>(f, "best_epoch", file);
+  r.best_val = Field<double>(f, "best_val", file);
+  r.hit_cap = Field<bool>(f, "hit_cap", file);
+  r.fit_seed = Field<uint64_t>(f, "fit_seed", file);
+  if (r.epochs < 1 || r.best_epoch < 0 || r.best_epoch > r.epochs) {
+    throw StoreError(file + ": fit epochs/best_epoch out of range");
+  }
+  r.net = ReadNet(dir, "");
+  if (r.net.hidden != hidden) {
+    throw StoreError(dir + "/net_w1.npy: " + std::to_string(r.net.hidden) +
+                     " hidden units, run.json says " + std::to_string(hidden));
+  }
+  r.train_curve = ReadNpyChecked<double>(dir + "/train_curve.npy", {r.epochs});
+  r.val_curve = ReadNpyChecked<double>(dir + "/val_curve.npy", {r.epochs});
+  return r;
+}
+
+const char* kMetricsHeader =
+    "iteration,epochs,best_epoch,hit_cap,best_val,final_train_loss,mean_return,std_return,"
+    "min_return,max_return,mean_length,fraction_full,successful";
+
+std::string Num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string MetricsRow(const FitRecord& f, const EvaluationSummary& e) {
+  std::ostringstream o;
+  o << f.epochs << ',' << f.best_epoch << ',' << (f.hit_cap ? 1 : 0) << ',' << Num(f.best_val)
+    << ',' << Num(f.train_curve.empty() ? 0.0 : f.train_curve.back()) << ','
+    << Num(e.mean_return) << ',' << Num(e.std_return) << ',' << Num(e.min_return) << ','
+    << Num(e.max_return) << ',' << Num(e.mean_length) << ',' << Num(e.fraction_full) << ','
+    << (e.successful ? 1 : 0);
+  return o.str();
+}
+
+}  // namespace
+
+FitRecord ToFitRecord(const FitResult& fit, uint64_t fit_seed) {
+  FitRecord r;
+  r.net = fit.net.ToQNetWeights();
+  r.train_curve = fit.train_curve;
+  r.val_curve = fit.val_curve;
+  r.epochs = fit.epochs;
+  r.best_epoch = fit.best_epoch;
+  r.best_val = fit.best_val;
+  r.hit_cap = fit.hit_cap;
+  r.fit_seed = fit_seed;
+  return r;
+}
+
+void WriteNet(const std::string& dir, const std::string& prefix, const QNetWeights& net) {
+  const int64_t h = net.hidden;
+  WriteNpy(dir + "/" + prefix + "net_w1.npy", MakeNpy(net.w1, {h, 5}));
+  WriteNpy(dir + "/" + prefix + "net_b1.npy", MakeNpy(net.b1, {h}));
+  WriteNpy(dir + "/" + prefix + "net_w2.npy", MakeNpy(net.w2, {h}));
+  WriteNpy(dir + "/" + prefix + "net_b2.npy", MakeNpy(std::vector<float>{net.b2}, {1}));
+}
+
+QNetWeights ReadNet(const std::string& dir, const std::string& prefix) {
+  QNetWeights net;
+  std::vector<int64_t> shape;
+  net.w1 = ReadNpyChecked<float>(dir + "/" + prefix + "net_w1.npy", {-1, 5}, &shape);
+  net.hidden = static_cast<int>(shape[0]);
+  if (net.hidden < 1) throw StoreError(dir + "/" + prefix + "net_w1.npy: no hidden units");
+  net.b1 = ReadNpyChecked<float>(dir + "/" + prefix + "net_b1.npy", {net.hidden});
+  net.w2 = ReadNpyChecked<float>(dir + "/" + prefix + "net_w2.npy", {net.hidden});
+  net.b2 = ReadNpyChecked<float>(dir + "/" + prefix + "net_b2.npy", {1})[0];
+  return net;
+}
+
+json ConfigJson(const RunConfig& c, bool with_versions) {
+  json j = {
+      {"kind", "qscope-run"},
+      {"format_version", kFormatVersion},
+      {"algorithm", AlgorithmName(c.algorithm)},
+      {"iterations", c.iterations},
+      {"seed", c.seed},
+      {"dataset_seed", c.dataset_seed},
+      {"dataset_size", c.dataset_size},
+      {"horizon", c.horizon},
+      {"gamma", c.gamma},
+      {"warm_start", c.warm_start},
+      {"fit",
+       {{"hidden", c.fit.hidden},
+        {"batch_size", c.fit.batch_size},
+        {"learning_rate", c.fit.adam.learning_rate},
+        {"beta1", c.fit.adam.beta1},
+        {"beta2", c.fit.adam.beta2},
+        {"epsilon", c.fit.adam.epsilon},
+        {"validation_fraction", c.fit.validation_fraction},
+        {"patience", c.fit.patience},
+        {"max_epochs", c.fit.max_epochs}}},
+      {"eval", {{"episodes", c.eval_episodes}, {"max_steps", c.eval_max_steps}, {"seed", c.eval_seed}}},
+  };
+  if (with_versions) {
+    j["qscope_version"] = kVersion;
+    j["eigen_version"] = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
+                         "." + std::to_string(EIGEN_MINOR_VERSION);
+    j["compiler"] = __VERSION__;
+  }
+  return j;
+}
+
+std::string ConfigToJsonText(const RunConfig& c, bool with_versions) {
+  return ConfigJson(c, with_versions).dump(2) + "\n";
+}
+
+std::string FirstDifferentSetting(const RunConfig& a, const RunConfig& b) {
+  const json ja = ConfigJson(a, false), jb = ConfigJson(b, false);
+  for (auto it = ja.begin(); it != ja.end(); ++it) {
+    if (it.value().is_object()) {
+      for (auto jt = it.value().begin(); jt != it.value().end(); ++jt) {
+        if (jb[it.key()][jt.key()] != jt.value()) return it.key() + "." + jt.key();
+      }
+    } else if (jb[it.key()] != it.value()) {
+      return it.key();
+    }
+  }
+  return "";
+}
+
+int WriteStudyCsv(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> runs;
+  std::error_code ec;
+  for (const auto& it : fs::directory_iterator(dir, ec)) {
+    const std::string name = it.path().filename().string();
+    if (it.is_directory() && name.rfind("seed_", 0) == 0 && RunDirectory::Exists(it.path().string())) {
+      runs.push_back(it.path().string());
+    }
+  }
+  std::sort(runs.begin(), runs.end());
+  std::string csv = "seed,algorithm,iterations,complete,successful,share_successful\n";
+  for (const auto& r : runs) {
+    RunDirectory run(r);
+    const int n = run.CountCompleteIterations();
+    int ok = 0;
+    for (int i = 0; i < n; ++i) ok += run.ReadIteration(i, false).eval.successful ? 1 : 0;
+    csv += std::to_string(run.config().seed) + "," + AlgorithmName(run.config().algorithm) + "," +
+           std::to_string(run.config().iterations) + "," + std::to_string(n) + "," + std::to_string(ok) +
+           "," + Num(n > 0 ? static_cast<double>(ok) / n : 0.0) + "\n";
+  }
+  WriteFileAtomic(dir + "/study.csv", csv);
+  return static_cast<int>(runs.size());
+}
+
+RunConfig ConfigFromJsonText(const std::string& text, const std::string& file) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    throw StoreError(file + ": not valid JSON (truncated or foreign file?): " + e.what());
+  }
+  if (!j.is_object()) throw StoreError(file + ": not a JSON object");
+  CheckKind(j, "qscope-run", file);
+  RunConfig c;
+  const std::string algo = Field<std::string>(j, "algorithm", file);
+  if (!ParseAlgorithm(algo, &c.algorithm)) throw StoreError(file + ": unknown algorithm \"" + algo + "\"");
+  c.iterations = Field<int>(j, "iterations", file);
+  c.seed = Field<uint64_t>(j, "seed", file);
+  c.dataset_seed = Field<uint64_t>(j, "dataset_seed", file);
+  c.dataset_size = Field<int>(j, "dataset_size", file);
+  c.horizon = Field<int>(j, "horizon", file);
+  c.gamma = Field<double>(j, "gamma", file);
+  c.warm_start = Field<bool>(j, "warm_start", file);
+  const json f = Field<json>(j, "fit", file);
+  c.fit.hidden = Field<int>(f, "hidden", file);
+  c.fit.batch_size = Field<int>(f, "batch_size", file);
+  c.fit.adam.learning_rate = Field<double>(f, "learning_rate", file);
+  c.fit.adam.beta1 = Field<double>(f, "beta1", file);
+  c.fit.adam.beta2 = Field<double>(f, "beta2", file);
+  c.fit.adam.epsilon = Field<double>(f, "epsilon", file);
+  c.fit.validation_fraction = Field<double>(f, "validation_fraction", file);
+  c.fit.patience = Field<int>(f, "patience", file);
+  c.fit.max_epochs = Field<int>(f, "max_epochs", file);
+  const json e = Field<json>(j, "eval", file);
+  c.eval_episodes = Field<int>(e, "episodes", file);
+  c.eval_max_steps = Field<int>(e, "max_steps", file);
+  c.eval_seed = Field<uint64_t>(e, "seed", file);
+  if (c.iterations < 1 || c.dataset_size < 2 || c.horizon < 1 || !(c.gamma > 0 && c.gamma <= 1) ||
+      c.fit.hidden < 1 || c.fit.batch_size < 1 || c.fit.patience < 1 || c.fit.max_epochs < 1 ||
+      c.eval_episodes < 1 || c.eval_max_steps < 1) {
+    throw StoreError(file + ": a setting is out of range");
+  }
+  return c;
+}
+
+bool RunDirectory::Exists(const std::string& dir) { return PathExists(dir + "/run.json"); }
+
+RunDirectory RunDirectory::Create(const std::string& dir, const RunConfig& config,
+                                  const TransitionDataset& dataset) {
+  if (Exists(dir)) throw StoreError(dir + "/run.json: a run already exists here (use --resume)");
+  MakeDirectories(dir);
+  SaveDataset(dir + "/dataset", dataset);
+  WriteFileAtomic(dir + "/run.json", ConfigToJsonText(config));
+  return RunDirectory(dir, config);
+}
+
+RunDirectory::RunDirectory(const std::string& dir) : dir_(dir) {
+  const std::string file = dir + "/run.json";
+  if (!PathExists(file)) throw StoreError(file + ": missing (not a qscope run directory)");
+  config_ = ConfigFromJsonText(ReadFile(file), file);
+}
+
+TransitionDataset RunDirectory::ReadDataset() const {
+  TransitionDataset d = LoadDataset(dir_ + "/dataset");
+  if (static_cast<int>(d.size()) != config_.dataset_size) {
+    throw StoreError(dir_ + "/dataset/dataset.json: " + std::to_string(d.size()) +
+                     " transitions, run.json says " + std::to_string(config_.dataset_size));
+  }
+  return d;
+}
+
+std::string RunDirectory::IterationDir(int iteration) const {
+  return dir_ + "/iterations/" + Pad(iteration);
+}
+
+std::string RunDirectory::RetrainDir(int iteration, int seed_index) const {
+  return dir_ + "/retrain/" + Pad(iteration) + "/seed_" + Pad(seed_index);
+}
+
+void RunDirectory::WriteIteration(const IterationRecord& r) const {
+  const std::string d = IterationDir(r.iteration);
+  MakeDirectories(d);
+  WriteFitFiles(d, r.fit);
+  WriteNpy(d + "/targets.npy", MakeNpy(r.targets, {static_cast<int64_t>(r.targets.size())}));
+  json j = {{"kind", "qscope-iteration"},
+            {"format_version", kFormatVersion},
+            {"iteration", r.iteration},
+            {"fit", FitToJson(r.fit)},
+            {"eval", EvalToJson(r.eval)},
+            {"seconds", {{"targets", r.seconds_targets}, {"fit", r.seconds_fit}, {"eval", r.seconds_eval}}}};
+  // written last: its presence marks the iteration complete
+  WriteFileAtomic(d + "/iteration.json", j.dump(2) + "\n");
+}
+
+IterationRecord RunDirectory::ReadIteration(int iteration, bool with_targets) const {
+  const std::string d = IterationDir(iteration);
+  const std::string file = d + "/iteration.json";
+  const json j = ParseJsonFile(file);
+  CheckKind(j, "qscope-iteration", file);
+  IterationRecord r;
+  r.iteration = Field<int>(j, "iteration", file);
+  if (r.iteration != iteration) {
+    throw StoreError(file + ": says iteration " + std::to_string(r.iteration) + ", expected " +
+                     std::to_string(iteration));
+  }
+  r.fit = ReadFit(d, j, file, config_.fit.hidden);
+  r.eval = EvalFromJson(j, file);
+  if (j.contains("seconds") && j["seconds"].is_object()) {
+    r.seconds_targets = j["seconds"].value("targets", 0.0);
+    r.seconds_fit = j["seconds"].value("fit", 0.0);
+    r.seconds_eval = j["seconds"].value("eval", 0.0);
+  }
+  if (with_targets) {
+    r.targets = ReadNpyChecked<double>(d + "/targets.npy", {config_.dataset_size});
+  } else if (!PathExists(d + "/targets.npy")) {
+    throw StoreError(d + "/targets.npy: missing");
+  }
+  return r;
+}
+
+int RunDirectory::CountCompleteIterations() const {
+  int n = 0;
+  while (n < config_.iterations && PathExists(IterationDir(n) + "/iteration.json")) {
+    ReadIteration(n, true);  // validates every file of the iteration
+    ++n;
+  }
+  return n;
+}
+
+void RunDirectory::WriteMetrics() const {
+  std::string csv = std::string(kMetricsHeader) + "\n";
+  for (int i = 0; i < config_.iterations && PathExists(IterationDir(i) + "/iteration.json"); ++i) {
+    const IterationRecord r = ReadIteration(i, false);
+    csv += std::to_string(i) + "," + MetricsRow(r.fit, r.eval) + "\n";
+  }
+  WriteFileAtomic(dir_ + "/metrics.csv", csv);
+}
+
+bool RunDirectory::HasModel() const { return PathExists(dir_ + "/model/model.json"); }
+
+void RunDirectory::WriteModel(const TransitionModel& m, const std::vector<FitResult>& fits) const {
+  const std::string d = dir_ + "/model";
+  MakeDirectories(d);
+  json nets = json::array();
+  for (int k = 0; k < 4; ++k) {
+    const std::string prefix = "delta" + std::to_string(k) + "_";
+    WriteNet(d, prefix, m.delta_nets[k]);
+    if (k < static_cast<int>(fits.size())) {
+      const int64_t e = static_cast<int64_t>(fits[k].train_curve.size());
+      WriteNpy(d + "/" + prefix + "train_curve.npy", MakeNpy(fits[k].train_curve, {e}));
+      WriteNpy(d + "/" + prefix + "val_curve.npy", MakeNpy(fits[k].val_curve, {e}));
+      nets.push_back({{"epochs", fits[k].epochs}, {"best_epoch", fits[k].best_epoch},
+                      {"best_val", fits[k].best_val}, {"hit_cap", fits[k].hit_cap}});
+    }
+  }
+  WriteNpy(d + "/input_mean.npy", MakeNpy(std::vector<double>(m.input_mean.begin(), m.input_mean.end()), {5}));
+  WriteNpy(d + "/input_scale.npy", MakeNpy(std::vector<double>(m.input_scale.begin(), m.input_scale.end()), {5}));
+  WriteNpy(d + "/delta_mean.npy", MakeNpy(std::vector<double>(m.delta_mean.begin(), m.delta_mean.end()), {4}));
+  WriteNpy(d + "/delta_scale.npy", MakeNpy(std::vector<double>(m.delta_scale.begin(), m.delta_scale.end()), {4}));
+  json j = {{"kind", "qscope-model"},
+            {"format_version", kFormatVersion},
+            {"description",
+             "four 5-H-1 ReLU nets, net k predicts (s'_k - s_k - delta_mean[k]) / delta_scale[k] "
+             "from ((x, x_dot, theta, theta_dot, a) - input_mean) / input_scale; reward = the "
+             "paper's analytic reward on the predicted state"},
+            {"fits", nets}};
+  WriteFileAtomic(d + "/model.json", j.dump(2) + "\n");
+}
+
+TransitionModel RunDirectory::ReadModel() const {
+  const std::string d = dir_ + "/model";
+  const json j = ParseJsonFile(d + "/model.json");
+  CheckKind(j, "qscope-model", d + "/model.json");
+  TransitionModel m;
+  for (int k = 0; k < 4; ++k) m.delta_nets[k] = ReadNet(d, "delta" + std::to_string(k) + "_");
+  auto copy = [&](const char* name, int n, double* out) {
+    const auto v = ReadNpyChecked<double>(d + "/" + name, {n});
+    std::copy(v.begin(), v.end(), out);
+  };
+  copy("input_mean.npy", 5, m.input_mean.data());
+  copy("input_scale.npy", 5, m.input_scale.data());
+  copy("delta_mean.npy", 4, m.delta_mean.data());
+  copy("delta_scale.npy", 4, m.delta_scale.data());
+  if (!m.IsConsistent()) throw StoreError(d + "/model.json: model files are inconsistent (non-positive scales?)");
+  return m;
+}
+
+bool RunDirectory::HasRetrain(int iteration, int seed_index) const {
+  return PathExists(RetrainDir(iteration, seed_index) + "/retrain.json");
+}
+
+void RunDirectory::WriteRetrain(const RetrainRecord& r) const {
+  const std::string d = RetrainDir(r.iteration, r.seed_index);
+  MakeDirectories(d);
+  WriteFitFiles(d, r.fit);
+  json j = {{"kind", "qscope-retrain"},
+            {"format_version", kFormatVersion},
+            {"iteration", r.iteration},
+            {"seed_index", r.seed_index},
+            {"fit", FitToJson(r.fit)},
+            {"eval", EvalToJson(r.eval)},
+            {"seconds", r.seconds}};
+  WriteFileAtomic(d + "/retrain.json", j.dump(2) + "\n");
+}
+
+RetrainRecord RunDirectory::ReadRetrain(int iteration, int seed_index) const {
+  const std::string d = RetrainDir(iteration, seed_index);
+  const std::string file = d + "/retrain.json";
+  const json j = ParseJsonFile(file);
+  CheckKind(j, "qscope-retrain", file);
+  RetrainRecord r;
+  r.iteration = Field<int>(j, "iteration", file);
+  r.seed_index = Field<int>(j, "seed_index", file);
+  if (r.iteration != iteration || r.seed_index != seed_index) {
+    throw StoreError(file + ": iteration/seed_index do not match its directory");
+  }
+  r.fit = ReadFit(d, j, file, config_.fit.hidden);
+  r.eval = EvalFromJson(j, file);
+  r.seconds = j.value("seconds", 0.0);
+  return r;
+}
+
+std::vector<RetrainRecord> RunDirectory::ListRetrains() const {
+  namespace fs = std::filesystem;
+  std::vector<std::pair<int, int>> keys;
+  const fs::path root = dir_ + "/retrain";
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) return {};
+  for (const auto& it : fs::directory_iterator(root, ec)) {
+    if (!it.is_directory()) continue;
+    const std::string name = it.path().filename().string();
+    char* end = nullptr;
+    const long iteration = std::strtol(name.c_str(), &end, 10);
+    if (name.empty() || *end != '\0') continue;
+    for (const auto& s : fs::directory_iterator(it.path(), ec)) {
+      const std::string sname = s.path().filename().string();
+      if (sname.rfind("seed_", 0) != 0) continue;
+      const long j = std::strtol(sname.c_str() + 5, &end, 10);
+      if (*end != '\0') continue;
+      if (PathExists(s.path().string() + "/retrain.json")) keys.push_back({static_cast<int>(iteration), static_cast<int>(j)});
+    }
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<RetrainRecord> out;
+  for (const auto& k : keys) out.push_back(ReadRetrain(k.first, k.second));
+  return out;
+}
+
+void RunDirectory::WriteRetrainCsv() const {
+  std::string csv = std::string("iteration,seed_index,fit_seed,") + (kMetricsHeader + 10) + "\n";
+  for (const auto& r : ListRetrains()) {
+    csv += std::to_string(r.iteration) + "," + std::to_string(r.seed_index) + "," +
+           std::to_string(r.fit.fit_seed) + "," + MetricsRow(r.fit, r.eval) + "\n";
+  }
+  WriteFileAtomic(dir_ + "/retrain.csv", csv);
+}
+
+}  // namespace qscope
