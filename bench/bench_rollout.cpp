@@ -14,6 +14,7 @@
 #include "core/rng.h"
 #include "core/rollout.h"
 #include "core/slice.h"
+#include "core/trig.h"
 
 namespace qscope {
 namespace {
@@ -56,6 +57,7 @@ void BM_RawDynamics(benchmark::State& state) {
   std::vector<double> x(n), xd(n), th(n), thd(n), sn(n), cs(n);
   std::vector<uint8_t> actions(n);
   const int threads = ResolveThreadCount(static_cast<int>(state.range(0)));
+  const TrigMode trig = static_cast<TrigMode>(state.range(1));
   for (auto _ : state) {
     for (int i = 0; i < n; ++i) {
       x[i] = starts[i].x; xd[i] = starts[i].x_dot; th[i] = starts[i].theta; thd[i] = starts[i].theta_dot;
@@ -67,14 +69,15 @@ void BM_RawDynamics(benchmark::State& state) {
         for (int i = b; i < e; ++i) {
           actions[i] = th[i] + 0.3 * thd[i] + 0.02 * x[i] + 0.1 * xd[i] > 0 ? 1 : 0;
         }
-        StepBatch(e - b, &x[b], &xd[b], &th[b], &thd[b], &actions[b], &sn[b], &cs[b]);
+        SinCosBatch(trig, e - b, &th[b], &sn[b], &cs[b]);
+        StepBatchWithTrig(e - b, &x[b], &xd[b], &th[b], &thd[b], &actions[b], &sn[b], &cs[b]);
       }
     });
     benchmark::DoNotOptimize(x.data());
   }
   state.SetItemsProcessed(state.iterations() * int64_t{n} * steps);
 }
-BENCHMARK(BM_RawDynamics)->Arg(1)->Arg(0)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RawDynamics)->ArgsProduct({{1, 0}, {0, 1}})->ArgNames({"threads", "simd"})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Rollouts under the greedy 5-64-1 net from reset-like starts (the balancing policy keeps
 // nearly every lane alive for the whole horizon).
@@ -86,6 +89,7 @@ void BM_RolloutGreedyNet(benchmark::State& state) {
   RolloutOptions opt;
   opt.horizon = 1000;
   opt.num_threads = static_cast<int>(state.range(0));
+  opt.trig = static_cast<TrigMode>(state.range(1));
   std::vector<RolloutOutcome> out;
   int64_t steps = 0;
   for (auto _ : state) {
@@ -95,7 +99,7 @@ void BM_RolloutGreedyNet(benchmark::State& state) {
   state.SetItemsProcessed(steps);
   state.counters["mean_steps"] = static_cast<double>(CountSteps(out)) / lanes.size();
 }
-BENCHMARK(BM_RolloutGreedyNet)->Arg(1)->Arg(0)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RolloutGreedyNet)->ArgsProduct({{1, 0}, {0, 1}})->ArgNames({"threads", "simd"})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The explorer's and the figures' workload: a 10,000-point theta slice, both first actions,
 // K = 1000, under the greedy net (target <= 0.4 s).
@@ -105,6 +109,7 @@ void BM_SliceGreedyNet10k(benchmark::State& state) {
   spec.points = 10000;
   const auto starts = SliceStarts(spec);
   QValueOptions opt;
+  opt.trig = static_cast<TrigMode>(state.range(0));
   int64_t steps = 0;
   for (auto _ : state) {
     const QValues q = ComputeQValues(policy, starts, opt);
@@ -113,7 +118,7 @@ void BM_SliceGreedyNet10k(benchmark::State& state) {
   }
   state.SetItemsProcessed(steps);
 }
-BENCHMARK(BM_SliceGreedyNet10k)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SliceGreedyNet10k)->Arg(0)->Arg(1)->ArgName("simd")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // 200,000-point anti-angle theta slice (the numpy peer comparison, in-process part).
 void BM_SliceAntiAngle200k(benchmark::State& state) {
@@ -122,6 +127,7 @@ void BM_SliceAntiAngle200k(benchmark::State& state) {
   spec.points = 200000;
   const auto starts = SliceStarts(spec);
   QValueOptions opt;
+  opt.trig = static_cast<TrigMode>(state.range(0));
   int64_t steps = 0;
   for (auto _ : state) {
     const QValues q = ComputeQValues(policy, starts, opt);
@@ -129,7 +135,7 @@ void BM_SliceAntiAngle200k(benchmark::State& state) {
   }
   state.SetItemsProcessed(steps);
 }
-BENCHMARK(BM_SliceAntiAngle200k)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SliceAntiAngle200k)->Arg(0)->Arg(1)->ArgName("simd")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The fast Q kernel alone: both actions for 4,096 observations.
 void BM_QKernel(benchmark::State& state) {

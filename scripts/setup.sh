@@ -8,6 +8,7 @@ cd "$(dirname "$0")/.."
 PACKAGES=(
   build-essential cmake pkg-config git   # toolchain
   libeigen3-dev                          # core: nets
+  libsleef-dev                           # core: optional SIMD sin/cos rollout path
   libcli11-dev                           # cli: command line
   nlohmann-json3-dev                     # store: JSON metadata
   catch2                                 # tests

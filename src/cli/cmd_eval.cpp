@@ -16,6 +16,7 @@ struct EvalArgs {
   int max_steps = 5000;
   uint64_t seed = 0;
   int threads = 0;
+  std::string trig = "exact";
   bool json = false;
 };
 
@@ -29,6 +30,7 @@ void RunEval(const EvalArgs& a) {
   opt.max_steps = a.max_steps;
   opt.seed = a.seed;
   opt.num_threads = a.threads;
+  opt.trig = ParseTrigFlag(a.trig);
   std::atomic<int64_t> done{0};
   opt.lanes_done = &done;
   EvaluationSummary s;
@@ -64,6 +66,7 @@ const CommandRegistrar kRegistrar("eval", [](CLI::App& app) {
   cmd->add_option("--max-steps", args->max_steps, "Steps per episode at most")->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the start states")->capture_default_str();
   cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->capture_default_str();
+  cmd->add_option("--trig", args->trig, "sin/cos: exact (libm, bit-exact with Gymnasium) or simd (SLEEF, faster, <= 1 ulp)")->capture_default_str();
   cmd->add_flag("--json", args->json, "Print the summary as JSON");
   cmd->callback([args] { RunEval(*args); });
 });

@@ -21,6 +21,7 @@ struct SliceArgs {
   int samples = 100;
   uint64_t seed = 0;
   int threads = 0;
+  std::string trig = "exact";
   std::string out;
 };
 
@@ -52,6 +53,7 @@ void RunSlice(const SliceArgs& a) {
   opt.samples = a.samples;
   opt.seed = a.seed;
   opt.num_threads = a.threads;
+  opt.trig = ParseTrigFlag(a.trig);
   std::atomic<int64_t> done{0};
   opt.lanes_done = &done;
   const auto starts = SliceStarts(spec);
@@ -98,6 +100,7 @@ const CommandRegistrar kRegistrar("slice", [](CLI::App& app) {
   cmd->add_option("--samples", args->samples, "Rollouts per point and action for epsilon-greedy policies")->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the epsilon-greedy draws")->capture_default_str();
   cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->capture_default_str();
+  cmd->add_option("--trig", args->trig, "sin/cos: exact (libm, bit-exact with Gymnasium) or simd (SLEEF, faster, <= 1 ulp)")->capture_default_str();
   cmd->add_option("--out", args->out, "Output CSV file")->required();
   cmd->callback([args] { RunSlice(*args); });
 });

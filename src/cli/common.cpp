@@ -96,6 +96,15 @@ void RequireWritableFile(const std::string& flag, const std::string& path) {
   }
 }
 
+TrigMode ParseTrigFlag(const std::string& text) {
+  TrigMode mode;
+  if (!ParseTrigMode(text.c_str(), &mode)) throw UsageError("--trig", text, "expected exact or simd");
+  if (mode == TrigMode::kSimd && !HasSimdTrig()) {
+    throw UsageError("--trig", text, "this build has no SIMD path (configure with libsleef-dev)");
+  }
+  return mode;
+}
+
 std::string FormatDouble(double v) {
   char buf[32];
   return std::string(buf, AppendDouble(buf, v));

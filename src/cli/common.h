@@ -7,6 +7,7 @@
 
 #include "core/cartpole.h"
 #include "core/policy.h"
+#include "core/trig.h"
 
 namespace qscope::cli {
 
@@ -30,6 +31,9 @@ void ParseRange(const std::string& flag, const std::string& text, double* lo, do
 
 // Fails with a UsageError naming `flag` when the file cannot be created.
 void RequireWritableFile(const std::string& flag, const std::string& path);
+
+// Parses --trig exact|simd; simd needs a build with SLEEF. Throws UsageError otherwise.
+TrigMode ParseTrigFlag(const std::string& text);
 
 // Shortest text that reads back to the same double.
 std::string FormatDouble(double v);

@@ -33,6 +33,7 @@ EvaluationSummary EvaluatePolicy(const Policy& policy, const EvaluationOptions& 
   ro.gamma = 1.0;
   ro.seed = DeriveSeed(options.seed, {1});
   ro.num_threads = options.num_threads;
+  ro.trig = options.trig;
   ro.cancel = options.cancel;
   ro.lanes_done = options.lanes_done;
   std::vector<RolloutOutcome> local;

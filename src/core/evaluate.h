@@ -8,6 +8,7 @@
 
 #include "core/cartpole.h"
 #include "core/policy.h"
+#include "core/trig.h"
 #include "core/rollout.h"
 
 namespace qscope {
@@ -17,6 +18,7 @@ struct EvaluationOptions {
   int max_steps = 5000;     // episode length cap; reaching it counts as balanced
   uint64_t seed = 0;        // start state i comes from stream DeriveSeed(seed, {0, i})
   int num_threads = 0;      // 0 = all hardware threads
+  TrigMode trig = TrigMode::kExact;  // see RolloutOptions::trig
   const std::atomic<bool>* cancel = nullptr;
   std::atomic<int64_t>* lanes_done = nullptr;
 };

@@ -88,8 +88,9 @@ void RunBlock(const Policy& policy, const std::vector<RolloutLane>& lanes, int b
     }
     const double d = discount[k];
     // libm trig first, then the branch-free arithmetic vectorised across lanes
-    StepBatch(n, b.x.data(), b.x_dot.data(), b.theta.data(), b.theta_dot.data(), b.action.data(),
-              b.sin_theta.data(), b.cos_theta.data());
+    SinCosBatch(options.trig, n, b.theta.data(), b.sin_theta.data(), b.cos_theta.data());
+    StepBatchWithTrig(n, b.x.data(), b.x_dot.data(), b.theta.data(), b.theta_dot.data(),
+                      b.action.data(), b.sin_theta.data(), b.cos_theta.data());
     const int num_terminal = AccumulateRewards(n, b.x.data(), b.theta.data(), d,
                                                b.discounted.data(), b.undiscounted.data(),
                                                b.terminal.data());

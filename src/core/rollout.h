@@ -9,6 +9,7 @@
 
 #include "core/cartpole.h"
 #include "core/policy.h"
+#include "core/trig.h"
 
 namespace qscope {
 
@@ -23,6 +24,7 @@ struct RolloutOptions {
   double gamma = 0.99;  // discount of the k-th reward is gamma^k (std::pow)
   uint64_t seed = 0;    // stochastic policies: lane i draws from DeriveSeed(seed, {i})
   int num_threads = 0;  // 0 = all hardware threads
+  TrigMode trig = TrigMode::kExact;  // kSimd: SLEEF sin/cos (faster, not bit-exact)
   // Optional: set to true from another thread to stop early (outcomes are then partial).
   const std::atomic<bool>* cancel = nullptr;
   // Optional: incremented by the number of lanes finished, for progress displays.

@@ -51,6 +51,7 @@ QValues ComputeQValues(const Policy& policy, const std::vector<CartPoleState>& s
   ro.gamma = options.gamma;
   ro.seed = options.seed;
   ro.num_threads = options.num_threads;
+  ro.trig = options.trig;
   ro.cancel = options.cancel;
   ro.lanes_done = options.lanes_done;
   std::vector<RolloutOutcome> out;

@@ -9,6 +9,7 @@
 
 #include "core/cartpole.h"
 #include "core/policy.h"
+#include "core/trig.h"
 
 namespace qscope {
 
@@ -21,6 +22,7 @@ struct QValueOptions {
   int samples = 1;      // M rollouts per (start, action) for stochastic policies
   uint64_t seed = 0;    // lane (start, action, sample) draws from DeriveSeed(seed, {lane})
   int num_threads = 0;  // 0 = all hardware threads
+  TrigMode trig = TrigMode::kExact;  // see RolloutOptions::trig
   const std::atomic<bool>* cancel = nullptr;
   std::atomic<int64_t>* lanes_done = nullptr;
 };
