@@ -9,11 +9,16 @@ set(QSCOPE_CLI_SOURCES
   cmd_slice.cpp
   train_common.cpp
   cmd_train.cpp
+  cmd_retrain.cpp
+  cmd_merge.cpp
 )
-set(QSCOPE_CLI_GUI_SOURCES)
+set(QSCOPE_CLI_GUI_SOURCES
+  cmd_shot.cpp
+)
 add_executable(qscope ${QSCOPE_CLI_SOURCES})
 if(QSCOPE_GUI AND QSCOPE_CLI_GUI_SOURCES)
   target_sources(qscope PRIVATE ${QSCOPE_CLI_GUI_SOURCES})
+  target_link_libraries(qscope PRIVATE qscope_ui)
 endif()
 target_link_libraries(qscope PRIVATE qscope_core qscope_store CLI11::CLI11 qscope_flags)
 set_target_properties(qscope PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -8,6 +8,7 @@
 
 #include "cli/command.h"
 #include "store/atomic_file.h"
+#include "store/run_dir.h"
 
 namespace qscope::cli {
 namespace {
@@ -25,14 +26,38 @@ bool ParseFiniteDouble(const std::string& text, double* out) {
 
 void AddPolicyOptions(CLI::App& cmd, PolicyArgs& args) {
   cmd.add_option("--policy", args.name, "Policy: left (always push left) or anti-angle (push 1 iff theta > 0)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->each([&args](const std::string&) { args.name_given = true; });
+  cmd.add_option("--run", args.run, "Use the greedy policy of a trained net from this run directory");
+  cmd.add_option("--iteration", args.iteration, "With --run: the iteration whose net to use");
+  cmd.add_option("--retrain-seed", args.retrain_seed, "With --run: use this retrained net of the iteration instead");
   cmd.add_option("--epsilon", args.epsilon, "Make the policy epsilon-greedy with this epsilon in [0, 1]")
       ->capture_default_str();
 }
 
 std::shared_ptr<const Policy> BuildPolicy(const PolicyArgs& args) {
   std::shared_ptr<const Policy> base;
-  if (args.name == "left") {
+  if (!args.run.empty()) {
+    if (args.name_given) throw UsageError("--policy", args.name, "cannot be combined with --run");
+    if (args.iteration < 0) throw UsageError("--iteration", std::to_string(args.iteration), "is required with --run (>= 0)");
+    if (!RunDirectory::Exists(args.run)) throw UsageError("--run", args.run, "no run.json (not a run directory)");
+    const RunDirectory run(args.run);
+    if (args.iteration >= run.config().iterations ||
+        !PathExists(run.IterationDir(args.iteration) + "/iteration.json")) {
+      throw UsageError("--iteration", std::to_string(args.iteration), "is not a complete iteration of " + args.run);
+    }
+    if (args.retrain_seed >= 0) {
+      if (!run.HasRetrain(args.iteration, args.retrain_seed)) {
+        throw UsageError("--retrain-seed", std::to_string(args.retrain_seed),
+                         "no such retrained net in " + run.RetrainDir(args.iteration, args.retrain_seed));
+      }
+      base = std::make_shared<GreedyNetPolicy>(run.ReadRetrain(args.iteration, args.retrain_seed).fit.net);
+    } else {
+      base = std::make_shared<GreedyNetPolicy>(run.ReadIteration(args.iteration, false).fit.net);
+    }
+  } else if (args.iteration >= 0 || args.retrain_seed >= 0) {
+    throw UsageError("--iteration", std::to_string(args.iteration), "needs --run DIR");
+  } else if (args.name == "left") {
     base = std::make_shared<PushLeftPolicy>();
   } else if (args.name == "anti-angle") {
     base = std::make_shared<AntiAnglePolicy>();

@@ -11,10 +11,16 @@
 
 namespace qscope::cli {
 
-// --policy NAME [--epsilon E]: the simple policies of the paper, optionally epsilon-greedy.
+// --policy NAME [--epsilon E]: the simple policies of the paper, optionally epsilon-greedy;
+// or --run DIR --iteration I [--retrain-seed J]: greedy w.r.t. a trained net of a run
+// directory (iteration I's net, or its J-th retrained net), optionally epsilon-greedy.
 struct PolicyArgs {
   std::string name = "left";  // left | anti-angle
   double epsilon = 0;         // > 0 wraps the policy in epsilon-greedy
+  std::string run;            // run directory; non-empty selects the greedy-net policy
+  int iteration = -1;         // required with run
+  int retrain_seed = -1;      // >= 0: the retrained net retrain/IIII/seed_JJJJ
+  bool name_given = false;    // set by the parser when --policy was on the command line
 };
 
 void AddPolicyOptions(CLI::App& cmd, PolicyArgs& args);

@@ -1,0 +1,174 @@
+// qscope merge: joins the parts of a sharded job into one directory.
+//   parts that are runs (run.json):  their retrain/ results are joined into --out (a copy of
+//                                    the first part's run when --out does not exist yet);
+//   parts that are studies (seed_SSSS runs from `train --seeds`): their runs are joined.
+// Entries present in more than one part must be identical; every part is validated first.
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "cli/command.h"
+#include "cli/common.h"
+#include "store/atomic_file.h"
+#include "store/run_dir.h"
+
+namespace qscope::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct MergeArgs {
+  std::string out;
+  std::vector<std::string> parts;
+};
+
+// Copies a directory tree to `dst` through a temporary name, so `dst` appears complete or not at all.
+void CopyTreeAtomic(const fs::path& src, const fs::path& dst) {
+  const fs::path tmp = dst.string() + ".merge-tmp";
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(dst.parent_path(), ec);
+  fs::copy(src, tmp, fs::copy_options::recursive, ec);
+  if (ec) throw StoreError(dst.string() + ": cannot copy from " + src.string() + ": " + ec.message());
+  fs::rename(tmp, dst, ec);
+  if (ec) throw StoreError(dst.string() + ": cannot move copy into place: " + ec.message());
+}
+
+// Same files with the same bytes; JSON files are compared without their "seconds" timing.
+void RequireSameTree(const fs::path& a, const fs::path& b) {
+  for (const auto& it : fs::recursive_directory_iterator(a)) {
+    if (!it.is_regular_file()) continue;
+    const fs::path rel = fs::relative(it.path(), a);
+    const fs::path other = b / rel;
+    if (!fs::exists(other)) throw StoreError(other.string() + ": missing, but present in " + it.path().string());
+    std::string x = ReadFile(it.path().string()), y = ReadFile(other.string());
+    if (it.path().extension() == ".json") {
+      try {
+        auto jx = nlohmann::json::parse(x), jy = nlohmann::json::parse(y);
+        jx.erase("seconds");
+        jy.erase("seconds");
+        for (const char* k : {"qscope_version", "eigen_version", "compiler"}) {
+          jx.erase(k);
+          jy.erase(k);
+        }
+        x = jx.dump();
+        y = jy.dump();
+      } catch (const nlohmann::json::exception&) {
+      }
+    }
+    if (x != y) throw StoreError(other.string() + ": differs from " + it.path().string() + " (parts disagree)");
+  }
+}
+
+bool IsStudy(const std::string& dir) {
+  std::error_code ec;
+  if (RunDirectory::Exists(dir)) return false;
+  for (const auto& it : fs::directory_iterator(dir, ec)) {
+    if (it.is_directory() && it.path().filename().string().rfind("seed_", 0) == 0) return true;
+  }
+  return false;
+}
+
+void MergeRuns(const MergeArgs& a) {
+  for (const auto& p : a.parts) {
+    RunDirectory part(p);
+    part.ListRetrains();  // validates
+  }
+  if (!RunDirectory::Exists(a.out)) {
+    // the base run: everything but retrain results, which are merged below
+    const RunDirectory first(a.parts[0]);
+    first.CountCompleteIterations();
+    const fs::path tmp = a.out + ".merge-tmp";
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    fs::create_directories(tmp, ec);
+    for (const auto& it : fs::directory_iterator(a.parts[0])) {
+      const std::string name = it.path().filename().string();
+      if (name == "retrain" || name == "retrain.csv" || name == "run.json") continue;
+      fs::copy(it.path(), tmp / name, fs::copy_options::recursive, ec);
+      if (ec) throw StoreError((tmp / name).string() + ": cannot copy: " + ec.message());
+    }
+    fs::copy(fs::path(a.parts[0]) / "run.json", tmp / "run.json", ec);  // last: marks the run complete
+    if (ec) throw StoreError((tmp / "run.json").string() + ": cannot copy: " + ec.message());
+    if (fs::exists(a.out) && fs::is_empty(a.out)) fs::remove(a.out, ec);
+    fs::rename(tmp, a.out, ec);
+    if (ec) throw UsageError("--out", a.out, "cannot create: " + ec.message());
+  }
+  const RunDirectory out(a.out);
+  int copied = 0;
+  for (const auto& p : a.parts) {
+    const RunDirectory part(p);
+    const std::string diff = FirstDifferentSetting(out.config(), part.config());
+    if (!diff.empty()) throw StoreError(p + "/run.json: \"" + diff + "\" differs from " + a.out + "/run.json");
+    for (const auto& r : part.ListRetrains()) {
+      const std::string src = part.RetrainDir(r.iteration, r.seed_index);
+      const std::string dst = out.RetrainDir(r.iteration, r.seed_index);
+      if (out.HasRetrain(r.iteration, r.seed_index)) {
+        RequireSameTree(src, dst);
+      } else {
+        CopyTreeAtomic(src, dst);
+        ++copied;
+      }
+    }
+  }
+  out.WriteRetrainCsv();
+  std::printf("%s: merged %zu parts, %d retrain results copied, %zu in total\n", a.out.c_str(), a.parts.size(),
+              copied, out.ListRetrains().size());
+}
+
+void MergeStudies(const MergeArgs& a) {
+  MakeDirectories(a.out);
+  int copied = 0;
+  for (const auto& p : a.parts) {
+    if (!IsStudy(p)) throw UsageError("merge", p, "neither a run directory nor a study (seed_SSSS runs)");
+    for (const auto& it : fs::directory_iterator(p)) {
+      const std::string name = it.path().filename().string();
+      if (!it.is_directory() || name.rfind("seed_", 0) != 0) continue;
+      const RunDirectory run(it.path().string());
+      run.CountCompleteIterations();  // validates
+      const fs::path dst = fs::path(a.out) / name;
+      if (RunDirectory::Exists(dst.string())) {
+        RequireSameTree(it.path(), dst);
+      } else {
+        CopyTreeAtomic(it.path(), dst);
+        ++copied;
+      }
+    }
+  }
+  const int runs = WriteStudyCsv(a.out);
+  std::printf("%s: merged %zu parts, %d runs copied, %d runs in total (study.csv)\n", a.out.c_str(), a.parts.size(),
+              copied, runs);
+}
+
+void RunMerge(const MergeArgs& a) {
+  if (a.out.empty()) throw UsageError("--out is required");
+  if (a.parts.empty()) throw UsageError("merge needs at least one part directory");
+  bool runs = false, studies = false;
+  for (const auto& p : a.parts) {
+    if (!fs::is_directory(p)) throw UsageError("merge", p, "not a directory");
+    if (RunDirectory::Exists(p)) {
+      runs = true;
+    } else if (IsStudy(p)) {
+      studies = true;
+    } else {
+      throw UsageError("merge", p, "neither a run directory (run.json) nor a study (seed_SSSS runs)");
+    }
+  }
+  if (runs && studies) throw UsageError("merge: parts mix run directories and studies");
+  if (runs) {
+    MergeRuns(a);
+  } else {
+    MergeStudies(a);
+  }
+}
+
+const CommandRegistrar kRegistrar("merge", [](CLI::App& app) {
+  auto a = std::make_shared<MergeArgs>();
+  CLI::App* cmd = app.add_subcommand("merge", "Join the parts of a sharded train --seeds or retrain job");
+  cmd->add_option("--out", a->out, "Merged directory (created if needed)");
+  cmd->add_option("parts", a->parts, "Part directories");
+  cmd->callback([a] { RunMerge(*a); });
+});
+
+}  // namespace
+}  // namespace qscope::cli
