@@ -90,6 +90,11 @@ TEST_CASE("train with a learned model (bsf) and nfq run and resume", "[cli][trai
   }
   CHECK(fs::exists(dir.File("bsfa/model/model.json")));
   CHECK_FALSE(fs::exists(dir.File("nfqa/model")));
+  // --warm-start is recorded in run.json and changes the fits after iteration 0 only
+  REQUIRE(RunQscope("train --algo nfq --iterations 3 --warm-start --run " + dir.File("warm") + kTiny).exit_code == 0);
+  CHECK(ReadFile(dir.File("warm/run.json")).find("\"warm_start\": true") != std::string::npos);
+  CHECK(ReadFile(dir.File("warm/iterations/0000/net_w1.npy")) == ReadFile(dir.File("nfqa/iterations/0000/net_w1.npy")));
+  CHECK(ReadFile(dir.File("warm/iterations/0002/net_w1.npy")) != ReadFile(dir.File("nfqa/iterations/0002/net_w1.npy")));
 }
 
 TEST_CASE("train --seeds with shards and merge equals the single-machine study", "[cli][train][merge]") {
