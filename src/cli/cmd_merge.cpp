@@ -38,6 +38,8 @@ void CopyTreeAtomic(const fs::path& src, const fs::path& dst) {
 void RequireSameTree(const fs::path& a, const fs::path& b) {
   for (const auto& it : fs::recursive_directory_iterator(a)) {
     if (!it.is_regular_file()) continue;
+    // leftovers of an interrupted atomic write (name.tmp.PID) are not part of the record
+    if (it.path().filename().string().find(".tmp.") != std::string::npos) continue;
     const fs::path rel = fs::relative(it.path(), a);
     const fs::path other = b / rel;
     if (!fs::exists(other)) throw StoreError(other.string() + ": missing, but present in " + it.path().string());

@@ -133,6 +133,13 @@ std::string MetricsRow(const FitRecord& f, const EvaluationSummary& e) {
   return o.str();
 }
 
+// Share k/n with four decimals (a display column; k and n are in the row).
+std::string Share(int k, int n) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4f", n > 0 ? static_cast<double>(k) / n : 0.0);
+  return buf;
+}
+
 }  // namespace
 
 FitRecord ToFitRecord(const FitResult& fit, uint64_t fit_seed) {
@@ -238,7 +245,7 @@ int WriteStudyCsv(const std::string& dir) {
     for (int i = 0; i < n; ++i) ok += run.ReadIteration(i, false).eval.successful ? 1 : 0;
     csv += std::to_string(run.config().seed) + "," + AlgorithmName(run.config().algorithm) + "," +
            std::to_string(run.config().iterations) + "," + std::to_string(n) + "," + std::to_string(ok) +
-           "," + Num(n > 0 ? static_cast<double>(ok) / n : 0.0) + "\n";
+           "," + Share(ok, n) + "\n";
   }
   WriteFileAtomic(dir + "/study.csv", csv);
   return static_cast<int>(runs.size());
