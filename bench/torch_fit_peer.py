@@ -6,7 +6,10 @@ The same problem shape: a 5-64-1 ReLU net (Glorot-uniform weights, zero biases),
 reshuffled each epoch, MSE, validation MSE on 6,000 rows after each epoch. A plain loop, as
 a user would write it. Prints ms per epoch (median of timed epochs) and the full-fit time.
 
-  python3 bench/torch_fit_peer.py [--epochs 30] [--threads 2] [--full]
+  python3 bench/torch_fit_peer.py [--epochs 30] [--threads 2] [--full] [--run DIR --iteration I]
+
+With --run, the rows are a qscope run's data set and the targets iteration I's targets.npy
+(the exact fit qscope did); otherwise a synthetic stand-in of the same shape.
 """
 import argparse
 import time
@@ -20,14 +23,24 @@ def main():
     ap.add_argument("--epochs", type=int, default=30, help="timed epochs")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--full", action="store_true", help="also run a full fit (early stopping, patience 50, cap 2000)")
+    ap.add_argument("--run", help="qscope run directory to take the data set and targets from")
+    ap.add_argument("--iteration", type=int, default=1)
     a = ap.parse_args()
     torch.set_num_threads(a.threads)
     torch.manual_seed(0)
     rng = np.random.default_rng(0)
-    n = 20000
-    # random-policy-like inputs; targets a smooth stand-in of Q-values in 0..100
-    x = np.concatenate([rng.uniform(-1, 1, (n, 4)), rng.integers(0, 2, (n, 1))], axis=1).astype(np.float32)
-    y = (50 + 40 * np.tanh(x[:, 2] * 3 + x[:, 3]) * (2 * x[:, 4] - 1)).astype(np.float32)[:, None]
+    if a.run:
+        s = np.load(f"{a.run}/dataset/states.npy").astype(np.float32)
+        act = np.load(f"{a.run}/dataset/actions.npy").astype(np.float32)[:, None]
+        x = np.concatenate([s, act], axis=1)
+        y = np.load(f"{a.run}/iterations/{a.iteration:04d}/targets.npy").astype(np.float32)[:, None]
+        n = len(x)
+        assert n == 20000, "the benchmark shape needs 20,000 rows"
+    else:
+        n = 20000
+        # random-policy-like inputs; targets a smooth stand-in of Q-values in 0..100
+        x = np.concatenate([rng.uniform(-1, 1, (n, 4)), rng.integers(0, 2, (n, 1))], axis=1).astype(np.float32)
+        y = (50 + 40 * np.tanh(x[:, 2] * 3 + x[:, 3]) * (2 * x[:, 4] - 1)).astype(np.float32)[:, None]
     perm = rng.permutation(n)
     tr, va = perm[:14000], perm[14000:]
     xt, yt = torch.from_numpy(x[tr]), torch.from_numpy(y[tr])
