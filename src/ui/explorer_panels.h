@@ -1,0 +1,53 @@
+// Shared pieces of the explorer's panels (panel_explorer_*.cpp): finding the session of the
+// App being drawn, once-per-frame bookkeeping, and small widgets several panels use.
+// Needs ImGui (render thread).
+#pragma once
+
+#include <string>
+
+#include "ui/explorer_session.h"
+#include "ui/panel.h"
+#include "ui/plot_data.h"
+
+namespace qscope::ui {
+
+// The session of ctx.app. On the first call of an ImGui frame it applies a freshly loaded
+// scene (ExplorerSession::Pull), advances the cart-pole player and updates the requests.
+ExplorerSession& BeginExplorerPanel(PanelContext& ctx);
+// Writes the state back into the App's shared JSON (so App::SaveScene() sees it).
+void EndExplorerPanel(PanelContext& ctx, ExplorerSession& s);
+
+// A thin progress line: "label: 42% (refining)" / "label: done, 0.41 s" / "from cache".
+void ProgressLine(const char* label, const SweepStatus& status);
+
+// True on a click (press and release without dragging) of the last drawn plot area.
+bool PlotClicked(bool hovered);
+
+// A one-line combo over the four state variables; returns true when changed.
+bool StateVariableCombo(const char* label, StateVariable* v, float width);
+
+// A series of `kind` named `name` (empty: not in the legend) in `color`.
+inline Series MakeSeries(SeriesKind kind, std::string name, Color color = Color{}) {
+  Series s;
+  s.kind = kind;
+  s.name = std::move(name);
+  s.color = color;
+  return s;
+}
+
+// Explorer colours: left / right first action, and darker variants for the nets.
+Color ActionColor(int action, bool net = false);
+
+// Base class of the explorer's panels: their state lives in the session (one scene member,
+// "shared.explorer"), so the panel's own scene state is empty.
+class ExplorerPanel : public Panel {
+ public:
+  void Load(const JsonIn& in) override { in.RejectUnknown({}); }
+  nlohmann::json Save() const override { return nlohmann::json::object(); }
+  bool Busy() const override { return session_ && session_->Busy(); }
+
+ protected:
+  ExplorerSession* session_ = nullptr;
+};
+
+}  // namespace qscope::ui
