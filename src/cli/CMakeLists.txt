@@ -15,7 +15,6 @@ set(QSCOPE_CLI_SOURCES
 set(QSCOPE_CLI_GUI_SOURCES
   cmd_shot.cpp
   cmd_explore.cpp
-  cmd_explore.cpp
   cmd_reproduce.cpp
 )
 add_executable(qscope ${QSCOPE_CLI_SOURCES})
