@@ -30,3 +30,19 @@ target_compile_options(qscope_ui_archive PRIVATE -O2)
 
 add_library(qscope_ui INTERFACE)
 target_link_libraries(qscope_ui INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,qscope_ui_archive>")
+
+# The explorer's GL-free logic (state, scenes, run data, background sweeps): its own library so
+# tests/ui and the benchmark can drive it without a GL context. Its panels are panel_explorer_*.
+add_library(qscope_explorer_logic STATIC
+  explorer_model.cpp
+  explorer_session.cpp
+  explorer_state.cpp
+  sweep_service.cpp
+)
+target_include_directories(qscope_explorer_logic PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(qscope_explorer_logic PRIVATE QSCOPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(qscope_explorer_logic PUBLIC qscope_plot_geometry qscope_store qscope_core
+                      Threads::Threads PRIVATE qscope_flags)
+target_compile_options(qscope_explorer_logic PRIVATE -O2)
+target_sources(qscope_ui_archive PRIVATE explorer_app.cpp explorer_panels.cpp explorer_slice_plot.cpp)
+target_link_libraries(qscope_ui_archive PUBLIC qscope_explorer_logic)
