@@ -7,6 +7,7 @@
 
 #include "store/atomic_file.h"
 #include "ui/app.h"
+#include "ui/explorer_model.h"
 #include "ui/explorer_session.h"
 
 namespace qscope::ui {
@@ -21,15 +22,15 @@ nlohmann::json DefaultPanels(bool with_retrain) {
   };
   nlohmann::json p = nlohmann::json::array();
   if (with_retrain) {
-    p.push_back(panel("explorer_performance", "Policy performance per iteration", 0, 0, 0.38, 0.27));
-    p.push_back(panel("explorer_retrain", "Retraining on saved targets", 0.38, 0, 0.25, 0.27));
+    p.push_back(panel("explorer_performance", "Policy performance per iteration", 0, 0, 0.38, 0.30));
+    p.push_back(panel("explorer_retrain", "Retraining on saved targets", 0.38, 0, 0.25, 0.30));
   } else {
-    p.push_back(panel("explorer_performance", "Policy performance per iteration", 0, 0, 0.63, 0.27));
+    p.push_back(panel("explorer_performance", "Policy performance per iteration", 0, 0, 0.63, 0.30));
   }
-  p.push_back(panel("explorer_slice", "Q-slice", 0, 0.27, 0.63, 0.45));
+  p.push_back(panel("explorer_slice", "Q-slice", 0, 0.30, 0.63, 0.42));
   p.push_back(panel("explorer_magnifier", "Magnifier", 0, 0.72, 0.63, 0.28));
-  p.push_back(panel("explorer_policy", "Policy and rollouts", 0.63, 0, 0.37, 0.27));
-  p.push_back(panel("explorer_cartpole", "Cart-pole", 0.63, 0.27, 0.37, 0.33));
+  p.push_back(panel("explorer_policy", "Policy and rollouts", 0.63, 0, 0.37, 0.30));
+  p.push_back(panel("explorer_cartpole", "Cart-pole", 0.63, 0.30, 0.37, 0.30));
   p.push_back(panel("explorer_map", "2-D map", 0.63, 0.60, 0.37, 0.40));
   return p;
 }
@@ -51,6 +52,13 @@ ExplorerApp::ExplorerApp(const ExplorerOptions& options) : impl_(std::make_uniqu
                           {"shared", nlohmann::json::object()},
                           {"panels", DefaultPanels(impl_->session->run().has_retrain())}};
   impl_->app.LoadScene(scene, "(default layout)");
+  // the opening view: the collapse after a successful iteration (as the paper's 18 -> 19), a
+  // magnifier near the centre and the player on theta = 0
+  ExplorerState& st = impl_->session->state();
+  st.iteration = DefaultIteration(impl_->session->run());
+  SetMagnifierWindow(&st, 0, WindowAround(0.03, {st.slice.lo, st.slice.hi}, 0.1));
+  st.player_level = -1;
+  st.player_index = st.slice.points / 2;
   AttachSession(&impl_->app.state(), impl_->session);
   impl_->session->Push(&impl_->app.state().shared);
   impl_->session->SetOnResult([this] {

@@ -239,8 +239,8 @@ void SetMagnifierWindow(ExplorerState* s, int level, Range window) {
   PlotState& p = s->magnifiers[level].plot;
   p.limits.x = window;
   p.auto_fit = false;
-  // y follows the data of the new window: the panel fits y when the range is invalid
-  p.limits.y = {0, 0};
+  // y follows the data of the new window: the panel fits it when they arrive
+  s->magnifiers[level].fit_y = true;
   PlotState& parent = level == 0 ? s->slice_plot : s->magnifiers[level - 1].plot;
   parent.magnifier = true;
   parent.magnifier_rect.x = window;
@@ -264,6 +264,21 @@ Trajectory PlayerTrajectory(const ExplorerState& s, const RunData& run) {
   const uint64_t lane = (static_cast<uint64_t>(s.player_index) * 2 + s.player_action) * m;
   o.lane_seed = DeriveSeed(s.policy.seed, {lane});
   return RecordTrajectory(*policy, start, s.player_action, o);
+}
+
+int DefaultIteration(const RunData& run) {
+  const int n = run.num_iterations();
+  int best = 0;
+  double best_score = -1e300;
+  for (int i = 0; i + 1 < n; ++i) {
+    const double drop = run.evals[i].mean_return - run.evals[i + 1].mean_return;
+    const double score = (run.evals[i].successful ? 1e9 : 0) + drop;
+    if (score > best_score) {
+      best_score = score;
+      best = i;
+    }
+  }
+  return best;
 }
 
 PerformanceSeries MakePerformanceSeries(const RunData& run) {

@@ -88,6 +88,10 @@ void SetMagnifierWindow(ExplorerState* s, int level, Range window);
 // the dot shown.
 Trajectory PlayerTrajectory(const ExplorerState& s, const RunData& run);
 
+// The iteration the explorer opens on: the successful (else best) iteration followed by the
+// largest drop in mean return; 0 without a run.
+int DefaultIteration(const RunData& run);
+
 // Fig. 1 series of a run: per iteration mean return, share of full-length episodes, success.
 struct PerformanceSeries {
   std::vector<double> iteration, mean_return, fraction_full;

@@ -126,7 +126,7 @@ nlohmann::json StateToJson(const ExplorerState& s) {
                 {"plot", PlotStateToJson(s.slice_plot)}};
   j["performance_plot"] = PlotStateToJson(s.perf_plot);
   nlohmann::json mags = nlohmann::json::array();
-  for (const auto& m : s.magnifiers) mags.push_back(PlotStateToJson(m.plot));
+  for (const auto& m : s.magnifiers) mags.push_back({{"plot", PlotStateToJson(m.plot)}, {"fit_y", m.fit_y}});
   j["magnifiers"] = {{"points", s.magnifier_points}, {"levels", mags}};
   j["player"] = {{"level", s.player_level},
                  {"index", s.player_index},
@@ -196,7 +196,12 @@ void StateFromJson(const JsonIn& in, ExplorerState* s) {
       const JsonIn lv = m["levels"];
       if (lv.Size() > static_cast<size_t>(kMaxMagnifiers)) lv.Fail("at most 8 levels");
       s->magnifiers.assign(lv.Size(), MagnifierLevel{});
-      for (size_t i = 0; i < lv.Size(); ++i) PlotStateFromJson(lv.At(i), &s->magnifiers[i].plot);
+      for (size_t i = 0; i < lv.Size(); ++i) {
+        const JsonIn l = lv.At(i);
+        l.RejectUnknown({"plot", "fit_y"});
+        if (l.Has("plot")) PlotStateFromJson(l["plot"], &s->magnifiers[i].plot);
+        l.Read("fit_y", &s->magnifiers[i].fit_y);
+      }
     }
   }
   if (in.Has("player")) {

@@ -37,6 +37,7 @@ struct PolicyChoice {
 // One magnifier level: a window of its parent's sweep, re-sampled at `points` points.
 struct MagnifierLevel {
   PlotState plot;  // limits.x is the window; plot.magnifier_rect drives the next level
+  bool fit_y = false;  // fit limits.y to the data once they arrive (a new window)
 };
 
 enum class LowerTab { kMap, kRetrain, kJumps };

@@ -88,7 +88,7 @@ class ExplorerMagnifierPanel final : public ExplorerPanel {
       const SliceView& v = views[k];
       PlotState& ps = st.magnifiers[k].plot;
       ps.magnifier = k + 1 < levels;
-      FitYIfNeeded(v, &ps, k == 0 ? &st.slice_plot : &st.magnifiers[k - 1].plot);
+      FitYIfNeeded(v, &st.magnifiers[k], k == 0 ? &st.slice_plot : &st.magnifiers[k - 1].plot);
       const bool stochastic = st.policy.kind == PolicyKind::kEpsilonGreedy;
       double player_x = std::numeric_limits<double>::quiet_NaN();
       if (st.player_level == k && st.player_index >= 0 && st.player_index < v.spec.points) {
@@ -140,8 +140,13 @@ class ExplorerMagnifierPanel final : public ExplorerPanel {
  private:
   // a new window has no y range yet: fit it to the data once they arrive (and show it on the
   // parent's rectangle)
-  static void FitYIfNeeded(const SliceView& v, PlotState* ps, PlotState* parent) {
-    if (ps->limits.y.Valid() || v.stale || v.curves.xs.empty()) return;
+  static void FitYIfNeeded(const SliceView& v, MagnifierLevel* level, PlotState* parent) {
+    PlotState* ps = &level->plot;
+    if (!level->fit_y || v.stale || v.curves.xs.empty() || v.spec.lo != ps->limits.x.lo ||
+        v.spec.hi != ps->limits.x.hi) {
+      return;
+    }
+    level->fit_y = !(v.shown && v.shown->full);  // refit once more when all points are in
     std::vector<double> ys = v.curves.q_left;
     ys.insert(ys.end(), v.curves.q_right.begin(), v.curves.q_right.end());
     ps->limits.y = FitRange(ys, AxisScale::kLinear, 0.08);

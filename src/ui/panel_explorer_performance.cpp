@@ -74,7 +74,7 @@ class ExplorerPerformancePanel final : public ExplorerPanel {
     line.y = p.mean_return;
     line.marker = Marker::kCircle;
     line.marker_size = 2.0f;
-    Series share = MakeSeries(SeriesKind::kScatter, "share reaching cap (x cap)", Color{0.3f, 0.3f, 0.3f, 1});
+    Series share = MakeSeries(SeriesKind::kScatter, "share at cap (x cap)", Color{0.3f, 0.3f, 0.3f, 1});
     share.marker = Marker::kCross;
     share.marker_size = 4.0f;
     share.x = p.iteration;

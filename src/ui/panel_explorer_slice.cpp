@@ -104,7 +104,7 @@ class ExplorerSlicePanel final : public ExplorerPanel {
       plot_ = BuildSlicePlot(st, v, title, stochastic, player_x);
     }
     ImVec2 avail = ImGui::GetContentRegionAvail();
-    const float strip_h = st.show_strip ? std::floor(1.6f * fs) : 0;
+    const float strip_h = st.show_strip ? std::floor(2.4f * fs) : 0;
     st.slice_plot.magnifier = !st.magnifiers.empty();
     const PlotResult r = DrawPlot("slice", plot_.spec, &st.slice_plot, ImVec2(avail.x, avail.y - strip_h));
     if (r.magnifier_changed && !st.magnifiers.empty()) {
@@ -134,7 +134,7 @@ class ExplorerSlicePanel final : public ExplorerPanel {
   void DrawStrip(const SliceView& v, const PlotLayout& L, float h) {
     ImDrawList* dl = ImGui::GetWindowDrawList();
     const ImVec2 pos = ImGui::GetCursorScreenPos();
-    const float y0 = pos.y + 2, y1 = pos.y + h - 2;
+    const float y0 = pos.y + 2, y1 = pos.y + 0.4f * h;
     dl->AddRectFilled(ImVec2(L.plot_x0, y0), ImVec2(L.plot_x1, y1), IM_COL32(235, 240, 235, 255));
     const size_t n = v.curves.xs.size();
     int disagree = 0;
@@ -160,8 +160,7 @@ class ExplorerSlicePanel final : public ExplorerPanel {
                     n ? 100.0 * disagree / n : 0.0);
     }
     const float tw = ImGui::CalcTextSize(label).x;
-    dl->AddText(ImVec2(L.plot_x0 - tw - 6 > pos.x ? L.plot_x0 - tw - 6 : L.plot_x1 - tw - 4, y0),
-                IM_COL32(60, 60, 60, 255), label);
+    dl->AddText(ImVec2(std::max(L.plot_x0, L.plot_x1 - tw), y1 + 1), IM_COL32(60, 60, 60, 255), label);
     ImGui::Dummy(ImVec2(1, h));
   }
 
