@@ -12,6 +12,7 @@
 #include "core/nfq.h"
 #include "core/policy.h"
 #include "core/slice.h"
+#include "core/slice_analysis.h"
 #include "core/version.h"
 #include "figures/figure_render.h"
 #include "figures/paper_figures.h"
@@ -242,11 +243,19 @@ std::vector<std::string> Reproduce(const ReproduceOptions& o, const StepRunner& 
   EpsilonGreedyPolicy eps(pi_i, 0.05);
   CachedSlice c_slice = ThetaSlice(o.out_dir, "fig3c_eps_pi" + si, eps, "epsilon0.05:bsf-real/seed_0000/" + si,
                                    -T, T, p.epsilon_points, p.epsilon_samples, p, o.threads);
-  // (d): (b) re-sampled at full resolution around its largest jump
-  const JumpSummary b_jumps = SummarizeJumps(b_slice.x, b_slice.q, kJumpThreshold);
+  // (d): (b) re-sampled at full resolution around its largest jump in the inner half of the
+  // angle range (near +-T the jumps are the trivial ones into immediate failure)
+  double centre = 0;
+  for (const SliceJump& jump : FindLargestJumps(b_slice.x, {b_slice.q.q_left, b_slice.q.q_right}, 64)) {
+    const double mid = 0.5 * (jump.x0 + jump.x1);
+    if (std::abs(mid) <= T / 2) {
+      centre = mid;
+      break;
+    }
+  }
   const double step = b_slice.x.size() > 1 ? b_slice.x[1] - b_slice.x[0] : 1e-3;
-  const double d_lo = std::max(-T, b_jumps.largest_at - 5 * step);
-  const double d_hi = std::min(T, b_jumps.largest_at + 5 * step);
+  const double d_lo = std::max(-T, centre - 25 * step);
+  const double d_hi = std::min(T, centre + 25 * step);
   CachedSlice d_slice = ThetaSlice(o.out_dir, "fig3d_pi" + sj + "_magnified", *pi_j,
                                    "greedy:bsf-real/seed_0000/" + sj, d_lo, d_hi, p.magnify_points, 1, p, o.threads);
   CachedSlice left = ThetaSlice(o.out_dir, "fig4a_left", PushLeftPolicy{}, "left", -T, T, p.slice_points, 1, p, o.threads);
