@@ -4,6 +4,8 @@
 // Counters are seconds or milliseconds as named. The PyTorch peer is bench/torch_fit_peer.py.
 #include <benchmark/benchmark.h>
 
+#include <time.h>
+
 #include <chrono>
 
 #include "core/dataset.h"
@@ -19,6 +21,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+// CPU seconds of the whole process (all threads): on a shared machine wall time includes
+// other people's work, CPU time does not.
+double ProcessCpu() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
 
 const TransitionDataset& Data() {
   static const TransitionDataset d = CollectRandomDataset(20000, 0);
@@ -64,19 +73,23 @@ void BM_FitEpoch(benchmark::State& state) {
   FitOptions fo;
   fo.patience = 1000000;  // run exactly max_epochs
   // time(21 epochs) - time(1 epoch) = 20 epochs without the one-off split and copies
-  double per_epoch = 0;
+  double per_epoch = 0, cpu_per_epoch = 0;
   for (auto _ : state) {
     fo.max_epochs = 1;
     auto t0 = Clock::now();
+    double c0 = ProcessCpu();
     benchmark::DoNotOptimize(FitMlp(x, y, fo).best_val);
-    const double one = Since(t0);
+    const double one = Since(t0), one_cpu = ProcessCpu() - c0;
     fo.max_epochs = 21;
     t0 = Clock::now();
+    c0 = ProcessCpu();
     benchmark::DoNotOptimize(FitMlp(x, y, fo).best_val);
     per_epoch = (Since(t0) - one) / 20;
+    cpu_per_epoch = (ProcessCpu() - c0 - one_cpu) / 20;
     state.SetIterationTime(per_epoch);
   }
   state.counters["ms_per_epoch"] = per_epoch * 1e3;
+  state.counters["ms_cpu_per_epoch"] = cpu_per_epoch * 1e3;
   state.counters["adam_steps_per_epoch"] = 140;
 }
 BENCHMARK(BM_FitEpoch)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(3);
@@ -86,21 +99,26 @@ void BM_FullFit(benchmark::State& state) {
   const Eigen::RowVectorXf& y = RealDynTargets();
   FitOptions fo;
   int epochs = 0;
+  double cpu = 0;
   for (auto _ : state) {
+    const double c0 = ProcessCpu();
     const FitResult r = FitMlp(x, y, fo);
+    cpu = ProcessCpu() - c0;
     epochs = r.epochs;
     benchmark::DoNotOptimize(r.best_val);
   }
   state.counters["epochs"] = epochs;
+  state.counters["s_cpu"] = cpu;
 }
 BENCHMARK(BM_FullFit)->Unit(benchmark::kSecond)->Iterations(2);
 
 void BM_RealDynIteration(benchmark::State& state) {
   const Eigen::MatrixXf x = QNetInputs(Data());
   const QNetWeights q = BalancingNet();
-  double t_targets = 0, t_fit = 0, t_eval = 0, eval_length = 0;
+  double t_targets = 0, t_fit = 0, t_eval = 0, eval_length = 0, cpu = 0;
   int epochs = 0;
   for (auto _ : state) {
+    const double c0 = ProcessCpu();
     auto t0 = Clock::now();
     const auto targets = ComputeTargets(Data(), &q, nullptr, {});  // K = 1000, gamma = 0.99
     t_targets = Since(t0);
@@ -113,7 +131,9 @@ void BM_RealDynIteration(benchmark::State& state) {
     const EvaluationSummary s = EvaluatePolicy(GreedyNetPolicy(fit.net.ToQNetWeights()), {});
     t_eval = Since(t0);
     eval_length = s.mean_length;
+    cpu = ProcessCpu() - c0;
   }
+  state.counters["s_cpu_all_threads"] = cpu;
   state.counters["s_targets"] = t_targets;
   state.counters["s_fit"] = t_fit;
   state.counters["s_eval"] = t_eval;

@@ -70,16 +70,19 @@ def main():
     net, opt = make()
     epoch(net, opt)  # warm-up
     times = []
+    c0 = time.process_time()
     for _ in range(a.epochs):
         t0 = time.perf_counter()
         epoch(net, opt)
         times.append(time.perf_counter() - t0)
-    print(f"torch {torch.__version__}, {a.threads} threads: {1e3 * float(np.median(times)):.2f} ms per epoch "
-          f"(median of {a.epochs}, 140 Adam steps + validation)")
+    cpu = (time.process_time() - c0) / a.epochs
+    print(f"torch {torch.__version__}, {a.threads} threads: {1e3 * float(np.median(times)):.2f} ms per epoch wall "
+          f"(median of {a.epochs}, 140 Adam steps + validation), {1e3 * cpu:.2f} ms CPU per epoch")
     if a.full:
         net, opt = make()
         best, best_epoch, e = float("inf"), 0, 0
         t0 = time.perf_counter()
+        c0 = time.process_time()
         while e < 2000:
             e += 1
             v = epoch(net, opt)
@@ -87,7 +90,8 @@ def main():
                 best, best_epoch = v, e
             elif e - best_epoch >= 50:
                 break
-        print(f"full fit: {e} epochs in {time.perf_counter() - t0:.2f} s (best val {best:.4g} at epoch {best_epoch})")
+        print(f"full fit: {e} epochs in {time.perf_counter() - t0:.2f} s wall, {time.process_time() - c0:.2f} s CPU "
+              f"(best val {best:.4g} at epoch {best_epoch})")
 
 
 if __name__ == "__main__":
