@@ -38,8 +38,16 @@ std::string FindFont() {
   throw RenderError(msg + "); install fonts-dejavu-core or set QSCOPE_FONT");
 }
 
+namespace {
+std::atomic<uint64_t> g_next_context_id{1};
+thread_local uint64_t t_current_context_id = 0;
+}  // namespace
+
+uint64_t CurrentContextId() { return t_current_context_id; }
+
 struct FrameDriver::Impl {
   FrameDriverOptions options;
+  uint64_t context_id = g_next_context_id++;
   OSMesaContext context = nullptr;
   std::vector<uint8_t> buffer;  // OSMesa's colour buffer, rows bottom-up
   int width = 0, height = 0;
@@ -52,10 +60,13 @@ struct FrameDriver::Impl {
   bool mouse_down[5] = {};
   ImVec2 mouse_pos{-FLT_MAX, -FLT_MAX};
 
+  // Makes this driver's GL and ImGui contexts current (several drivers may coexist).
   void MakeCurrent() {
     if (!OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, width, height)) {
       throw RenderError("OSMesaMakeCurrent failed for " + std::to_string(width) + "x" + std::to_string(height));
     }
+    t_current_context_id = context_id;
+    if (imgui) ImGui::SetCurrentContext(imgui);
   }
 
   void BuildFonts() {
@@ -136,6 +147,7 @@ FrameDriver::FrameDriver(const FrameDriverOptions& options) : impl_(std::make_un
   if (!d.context) throw RenderError("OSMesa: cannot create an OpenGL 3.3 core context");
   IMGUI_CHECKVERSION();
   d.imgui = ImGui::CreateContext();
+  ImGui::SetCurrentContext(d.imgui);  // CreateContext makes it current only when none is
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr;  // state comes from scenes, never from imgui.ini
   io.LogFilename = nullptr;
@@ -157,18 +169,29 @@ FrameDriver::FrameDriver(const FrameDriverOptions& options) : impl_(std::make_un
   if (!ImGui_ImplOpenGL3_Init("#version 330 core")) throw RenderError("ImGui OpenGL3 backend: init failed");
 }
 
+static FrameDriverOptions SizedOptions(int width, int height) {
+  FrameDriverOptions o;
+  o.width = width;
+  o.height = height;
+  return o;
+}
+
+FrameDriver::FrameDriver(int width, int height) : FrameDriver(SizedOptions(width, height)) {}
+
 FrameDriver::~FrameDriver() {
   Impl& d = *impl_;
+  d.MakeCurrent();
   if (d.imgui) {
     ImGui_ImplOpenGL3_Shutdown();
     ImGui::DestroyContext(d.imgui);
   }
   if (d.context) OSMesaDestroyContext(d.context);
+  if (t_current_context_id == d.context_id) t_current_context_id = 0;
 }
 
 void FrameDriver::Frame(const std::function<void()>& draw) {
   Impl& d = *impl_;
-  ImGui::SetCurrentContext(d.imgui);
+  d.MakeCurrent();
   const std::vector<InputEvent> events = input_.PopFrame();
   for (const InputEvent& e : events) d.Apply(e);
   if (!events.empty()) d.frames_owed = std::max(d.frames_owed.load(), 3);
@@ -196,6 +219,7 @@ void FrameDriver::Settle(const std::function<void()>& draw, int frames) {
 
 bool FrameDriver::Capture() {
   Impl& d = *impl_;
+  d.MakeCurrent();
   glFinish();
   std::swap(previous_, image_);
   image_.width = d.width;
@@ -224,7 +248,7 @@ void FrameDriver::RequestFrames(int frames) {
 }
 
 void FrameDriver::Resize(int width, int height) {
-  ImGui::SetCurrentContext(impl_->imgui);
+  impl_->MakeCurrent();
   impl_->SetSize(width, height);
 }
 int FrameDriver::width() const { return impl_->width; }

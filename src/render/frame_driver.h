@@ -3,7 +3,7 @@
 //
 // Use from one thread (the render thread); only the InputQueue may be fed from other threads.
 //
-//   qscope::render::FrameDriver driver({.width = 1600, .height = 1000});
+//   qscope::render::FrameDriver driver(1600, 1000);
 //   driver.input().PushClick(100, 200);          // any thread
 //   driver.Frame([&] { app.Draw(); });           // render thread: one ImGui frame
 //   if (driver.Capture()) { /* pixels changed since the previous Capture */ }
@@ -13,6 +13,7 @@
 // driver.WantsFrame(); driver.Frame(draw); if (driver.Capture()) push driver.changed_rect(); }
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <stdexcept>
@@ -47,9 +48,16 @@ float UiScaleForSize(int width, int height);
 // listing the places looked at when none exists.
 std::string FindFont();
 
+// A number identifying the GL context current on this thread (0: none). Every FrameDriver gets
+// its own, never reused, so caches of GL objects (textures, programs) can be keyed by it and
+// know when an object belongs to another or a destroyed context.
+uint64_t CurrentContextId();
+
 class FrameDriver {
  public:
   explicit FrameDriver(const FrameDriverOptions& options = {});
+  // Default options at `width` x `height` pixels.
+  FrameDriver(int width, int height);
   ~FrameDriver();
   FrameDriver(const FrameDriver&) = delete;
   FrameDriver& operator=(const FrameDriver&) = delete;

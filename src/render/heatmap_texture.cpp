@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <memory>
 
 #include "render/frame_driver.h"
@@ -11,9 +12,12 @@
 namespace qscope::render {
 namespace {
 
-// One program per process (per GL context; the render layer has one context).
+// One program per GL context (programs are not shared between OSMesa contexts). The program
+// of a destroyed context is dropped without GL calls (its context freed it).
 const ShaderProgram& ColormapProgram() {
-  static std::unique_ptr<ShaderProgram> program;
+  static std::map<uint64_t, std::unique_ptr<ShaderProgram>> programs;
+  const uint64_t ctx = CurrentContextId();
+  auto& program = programs[ctx];
   if (!program) program = std::make_unique<ShaderProgram>("fullscreen.vert", "colormap.frag");
   return *program;
 }
@@ -21,6 +25,7 @@ const ShaderProgram& ColormapProgram() {
 }  // namespace
 
 HeatmapTexture::~HeatmapTexture() {
+  if (!values_tex_ || context_id_ != CurrentContextId()) return;  // other context: nothing to free here
   if (fbo_) glDeleteFramebuffers(1, &fbo_);
   if (vao_) glDeleteVertexArrays(1, &vao_);
   GLuint tex[3] = {values_tex_, lut_tex_, out_tex_};
@@ -43,7 +48,9 @@ void HeatmapTexture::Update(const std::vector<float>& values, int nx, int ny, do
   glGetIntegerv(GL_ACTIVE_TEXTURE, &prev_active);
   const GLboolean blend = glIsEnabled(GL_BLEND), scissor = glIsEnabled(GL_SCISSOR_TEST);
 
+  if (context_id_ != CurrentContextId()) values_tex_ = 0;  // objects of another context
   if (!values_tex_) {
+    context_id_ = CurrentContextId();
     glGenTextures(1, &values_tex_);
     glGenTextures(1, &lut_tex_);
     glGenTextures(1, &out_tex_);

@@ -1,9 +1,11 @@
 // The heat-map colormap pass: a 2-D float grid is uploaded as an R32F texture and mapped
 // through a colormap lookup texture by shaders/colormap.frag into an RGBA8 texture, which the
 // plot widget then draws with ImDrawList::AddImage. NaN cells come out transparent.
-// Needs a current GL context (a FrameDriver).
+// Needs a current GL context (a FrameDriver); an object used from another context (or after
+// its own was destroyed) recreates its GL objects there.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "render/colormap.h"
@@ -30,6 +32,7 @@ class HeatmapTexture {
 
  private:
   unsigned values_tex_ = 0, lut_tex_ = 0, out_tex_ = 0, fbo_ = 0, vao_ = 0;
+  uint64_t context_id_ = 0;  // the GL context the objects live in (CurrentContextId)
   int nx_ = 0, ny_ = 0;
 };
 

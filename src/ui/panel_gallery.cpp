@@ -80,9 +80,9 @@ class GalleryPanel final : public Panel {
     L.title = "Lines, band, NaN gap, reference lines";
     L.x.label = "t (s)";
     L.y.label = "signal";
-    Series band{SeriesKind::kBand, "sin(t) +- 0.2", CycleColor(0)};
-    Series s1{SeriesKind::kLine, "sin(t)", CycleColor(0)};
-    Series s2{SeriesKind::kLine, "damped cos(3t)", CycleColor(1)};
+    Series band = MakeSeries(SeriesKind::kBand, "sin(t) +- 0.2", CycleColor(0));
+    Series s1 = MakeSeries(SeriesKind::kLine, "sin(t)", CycleColor(0));
+    Series s2 = MakeSeries(SeriesKind::kLine, "damped cos(3t)", CycleColor(1));
     for (int i = 0; i < points_; ++i) {
       const double t = 10.0 * i / (points_ - 1);
       const double y = (t > 4 && t < 5) ? nan : std::sin(t);
@@ -94,18 +94,18 @@ class GalleryPanel final : public Panel {
       s2.x.push_back(t);
       s2.y.push_back(0.8 * std::cos(3 * t) * std::exp(-t / 4) + 0.02 * normal());
     }
-    Series marks{SeriesKind::kLine, "samples", CycleColor(2)};
+    Series marks = MakeSeries(SeriesKind::kLine, "samples", CycleColor(2));
     marks.marker = Marker::kSquare;
     marks.line_width = 1;
     for (int i = 0; i <= 20; ++i) {
       marks.x.push_back(i * 0.5);
       marks.y.push_back(-0.9 + 0.05 * std::sin(i));
     }
-    Series h0{SeriesKind::kHLine, "", Color{0.3f, 0.3f, 0.3f, 1}};
+    Series h0 = MakeSeries(SeriesKind::kHLine, "", Color{0.3f, 0.3f, 0.3f, 1});
     h0.value = 0;
     h0.dashed = true;
     h0.line_width = 1;
-    Series v0{SeriesKind::kVLine, "t = 7.5", CycleColor(3)};
+    Series v0 = MakeSeries(SeriesKind::kVLine, "t = 7.5", CycleColor(3));
     v0.value = 7.5;
     v0.line_width = 1;
     L.series = {band, s1, s2, marks, h0, v0};
@@ -117,8 +117,8 @@ class GalleryPanel final : public Panel {
     S.x.label = "x";
     S.y.label = log_y_ ? "y (log)" : "y";
     S.y.scale = log_y_ ? AxisScale::kLog : AxisScale::kLinear;
-    Series a{SeriesKind::kScatter, "cluster A", CycleColor(0)};
-    Series b{SeriesKind::kScatter, "cluster B", CycleColor(1)};
+    Series a = MakeSeries(SeriesKind::kScatter, "cluster A", CycleColor(0));
+    Series b = MakeSeries(SeriesKind::kScatter, "cluster B", CycleColor(1));
     a.marker_size = b.marker_size = 1.6f;
     for (int i = 0; i < points_; ++i) {
       const double x = rng.Uniform(-3, 3);
@@ -135,7 +135,7 @@ class GalleryPanel final : public Panel {
     B.title = "Box plots";
     B.x.label = "iteration";
     B.y.label = "mean return";
-    Series box{SeriesKind::kBoxes, "returns over seeds", CycleColor(4)};
+    Series box = MakeSeries(SeriesKind::kBoxes, "returns over seeds", CycleColor(4));
     for (int g = 0; g < 8; ++g) {
       box.x.push_back(g + 1);
       std::vector<double> v;
@@ -144,7 +144,7 @@ class GalleryPanel final : public Panel {
       v.push_back(100 * g - 350);
       box.groups.push_back(v);
     }
-    Series ref{SeriesKind::kHLine, "target", CycleColor(3)};
+    Series ref = MakeSeries(SeriesKind::kHLine, "target", CycleColor(3));
     ref.value = 500;
     ref.dashed = true;
     B.series = {box, ref};
@@ -157,7 +157,7 @@ class GalleryPanel final : public Panel {
     H.y.label = "theta_dot";
     H.colorbar_label = "value";
     H.legend = false;
-    Series hm{SeriesKind::kHeatmap, "", Color{}};
+    Series hm = MakeSeries(SeriesKind::kHeatmap, "", Color{});
     hm.nx = 160;
     hm.ny = 100;
     hm.grid_x = {-0.21, 0.21};

@@ -130,8 +130,8 @@ class QSlicePanel final : public Panel {
     spec_.title = std::string("True Q of ") + policy_ + ", K = " + std::to_string(horizon_);
     spec_.x.label = StateVariableName(sweep_);
     spec_.y.label = "Q";
-    Series left{SeriesKind::kScatter, "Q(s, left)", CycleColor(0)};
-    Series right{SeriesKind::kScatter, "Q(s, right)", CycleColor(1)};
+    Series left = MakeSeries(SeriesKind::kScatter, "Q(s, left)", CycleColor(0));
+    Series right = MakeSeries(SeriesKind::kScatter, "Q(s, right)", CycleColor(1));
     left.marker_size = right.marker_size = 1.8f;
     for (size_t i = 0; i < starts.size(); ++i) {
       const double v = StateComponent(starts[i], sweep_);

@@ -7,15 +7,23 @@
 
 namespace qscope::ui {
 
+Series MakeSeries(SeriesKind kind, std::string name, Color color) {
+  Series s;
+  s.kind = kind;
+  s.name = std::move(name);
+  s.color = color;
+  return s;
+}
+
 uint32_t Color::ToImU32() const {
-  auto b = [](float v) { return static_cast<uint32_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
-  return b(r) | (b(g) << 8) | (b(this->b) << 16) | (b(a) << 24);
+  auto to_byte = [](float v) { return static_cast<uint32_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  return to_byte(r) | (to_byte(g) << 8) | (to_byte(b) << 16) | (to_byte(a) << 24);
 }
 
 std::string Color::ToHex() const {
-  auto b = [](float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  auto to_byte = [](float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
   char buf[8];
-  std::snprintf(buf, sizeof(buf), "#%02x%02x%02x", b(r), b(g), b(this->b));
+  std::snprintf(buf, sizeof(buf), "#%02x%02x%02x", to_byte(r), to_byte(g), to_byte(b));
   return buf;
 }
 

@@ -58,6 +58,9 @@ struct Series {
   bool color_log = false;
 };
 
+// A series of `kind` with a legend name and colour, everything else default.
+Series MakeSeries(SeriesKind kind, std::string name, Color color);
+
 struct AxisSpec {
   std::string label;
   AxisScale scale = AxisScale::kLinear;

@@ -43,7 +43,8 @@ PlotLayout ComputePlotLayout(const PlotSpec& spec, const PlotLimits& limits, flo
   for (const Tick& t : L.yticks) ylabel_w = std::max(ylabel_w, measure(t.label));
   const float left = x0 + pad + (spec.y.label.empty() ? 0 : font_px + pad) + ylabel_w + L.tick_len + 3;
 
-  float right = x1 - pad;
+  // room for half of the last x tick label, which is centred on the right edge
+  float right = x1 - std::max(pad, 1.6f * font_px);
   if (L.has_colorbar) {
     const Series& h = spec.series[L.colorbar_series];
     const Range cr = HeatmapColorRange(h);

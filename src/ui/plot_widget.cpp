@@ -7,6 +7,7 @@
 #include <memory>
 #include <unordered_map>
 
+#include "render/frame_driver.h"
 #include "render/heatmap_texture.h"
 
 namespace qscope::ui {
@@ -31,13 +32,13 @@ std::unordered_map<ImGuiID, Interaction>& Interactions() {
   static std::unordered_map<ImGuiID, Interaction> m;
   return m;
 }
-std::unordered_map<ImGuiID, HeatCache>& HeatCaches() {
-  static std::unordered_map<ImGuiID, HeatCache> m;
+std::unordered_map<uint64_t, HeatCache>& HeatCaches() {
+  static std::unordered_map<uint64_t, HeatCache> m;
   return m;
 }
 
 uint64_t Fingerprint(const Series& s, Range cr) {
-  uint64_t h = 1469598103934665603ull;
+  uint64_t h = 1469598103934665603ull ^ render::CurrentContextId();
   auto mix = [&](const void* p, size_t n) {
     const auto* b = static_cast<const unsigned char*>(p);
     for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
@@ -52,9 +53,10 @@ uint64_t Fingerprint(const Series& s, Range cr) {
 }
 
 // The colormapped texture of a grid, redone only when the data changed.
-render::HeatmapTexture& HeatTexture(ImGuiID key, const std::vector<float>& grid, int nx, int ny, Range cr,
+render::HeatmapTexture& HeatTexture(ImGuiID imgui_key, const std::vector<float>& grid, int nx, int ny, Range cr,
                                     render::Colormap map, bool log_scale, const Series* fp_source) {
-  HeatCache& c = HeatCaches()[key];
+  // textures belong to one GL context: the key includes it
+  HeatCache& c = HeatCaches()[(render::CurrentContextId() << 32) ^ imgui_key];
   Series tmp;
   const Series* s = fp_source;
   if (!s) {
@@ -114,6 +116,10 @@ void DashedLine(ImDrawList* dl, ImVec2 a, ImVec2 b, ImU32 col, float w, float da
 // Text rotated 90 degrees counter-clockwise, centred on `center` (for the y label).
 void AddVerticalText(ImDrawList* dl, ImVec2 center, ImU32 col, const char* text) {
   const ImVec2 size = ImGui::CalcTextSize(text);
+  // AddText culls glyphs outside the clip rect before we rotate them: clip to a square that
+  // holds both the unrotated and the rotated text instead
+  const float r = std::max(size.x, size.y) / 2 + 2;
+  dl->PushClipRect(ImVec2(center.x - r, center.y - r), ImVec2(center.x + r, center.y + r), false);
   const int begin = dl->VtxBuffer.Size;
   dl->AddText(ImVec2(center.x - size.x / 2, center.y - size.y / 2), col, text);
   for (int i = begin; i < dl->VtxBuffer.Size; ++i) {
@@ -121,6 +127,7 @@ void AddVerticalText(ImDrawList* dl, ImVec2 center, ImU32 col, const char* text)
     const float dx = p.x - center.x, dy = p.y - center.y;
     p = ImVec2(center.x + dy, center.y - dx);
   }
+  dl->PopClipRect();
 }
 
 bool Visible(const Series& s, const PlotState& st) { return s.name.empty() || !st.hidden.count(s.name); }
@@ -472,8 +479,14 @@ PlotResult DrawPlot(const char* id, const PlotSpec& spec, PlotState* st, ImVec2 
         const AxisMap ym0{in.start_limits.y, spec.y.scale, L.plot_y1, L.plot_y0};
         PlotLimits m = in.start_magnifier;
         if (in.mode == DragMode::kMoveMagnifier) {
-          m.x = PanRange(m.x, -d.x, w_px, spec.x.scale);
-          m.y = PanRange(m.y, -d.y, h_px, spec.y.scale);
+          // shift by the dragged distance in the view's units (transformed space for log)
+          auto shift = [](Range r, Range view, double delta_px, double span_px, AxisScale sc) {
+            const Range moved = PanRange(view, -delta_px, span_px, sc);
+            const double t = AxisForward(moved.lo, sc) - AxisForward(view.lo, sc);
+            return Range{AxisInverse(AxisForward(r.lo, sc) + t, sc), AxisInverse(AxisForward(r.hi, sc) + t, sc)};
+          };
+          m.x = shift(m.x, in.start_limits.x, d.x, w_px, spec.x.scale);
+          m.y = shift(m.y, in.start_limits.y, d.y, h_px, spec.y.scale);
         } else {
           const double nx = xm0.FromPixel(xm0.ToPixel(m.x.hi) + d.x);
           const double ny = ym0.FromPixel(ym0.ToPixel(m.y.lo) + d.y);

@@ -77,7 +77,8 @@ std::vector<Shot> ExpandShots(const nlohmann::json& scene, const std::string& fi
       const JsonIn set = s["set"];
       set.RequireObject();
       for (auto it = set.value().begin(); it != set.value().end(); ++it) {
-        const JsonIn key(nlohmann::json(it.key()), file, set.path() + "/" + it.key());
+        const nlohmann::json key_text = it.key();  // JsonIn keeps a pointer: must outlive it
+        const JsonIn key(key_text, file, set.path() + "/" + it.key());
         doc[Pointer(key)] = it.value();
       }
     }
@@ -126,7 +127,7 @@ std::vector<std::string> RenderSceneFile(const std::string& scene_file, const Sh
     int w = options.width > 0 ? options.width : app.state().width;
     int h = options.height > 0 ? options.height : app.state().height;
     if (!driver) {
-      driver = std::make_unique<render::FrameDriver>(render::FrameDriverOptions{.width = w, .height = h});
+      driver = std::make_unique<render::FrameDriver>(w, h);
     } else if (driver->width() != w || driver->height() != h) {
       driver->Resize(w, h);
     }

@@ -23,7 +23,7 @@ void DrawQuadrant() {
 }  // namespace
 
 TEST_CASE("capture is top-down and opaque", "[render]") {
-  FrameDriver driver({.width = 64, .height = 40});
+  FrameDriver driver(64, 40);
   driver.Settle(DrawQuadrant, 2);
   const RgbaImage& img = driver.image();
   REQUIRE(img.width == 64);
@@ -39,7 +39,7 @@ TEST_CASE("capture is top-down and opaque", "[render]") {
 }
 
 TEST_CASE("capture reports whether pixels changed", "[render]") {
-  FrameDriver driver({.width = 64, .height = 40});
+  FrameDriver driver(64, 40);
   bool show = false;
   auto draw = [&] {
     if (show) ImGui::GetBackgroundDrawList()->AddRectFilled(ImVec2(10, 20), ImVec2(14, 22), IM_COL32(0, 0, 0, 255));
@@ -59,7 +59,7 @@ TEST_CASE("capture reports whether pixels changed", "[render]") {
 }
 
 TEST_CASE("press and release in one push are both seen by ImGui", "[render]") {
-  FrameDriver driver({.width = 200, .height = 120});
+  FrameDriver driver(200, 120);
   int clicks = 0;
   auto draw = [&] {
     ImGui::SetNextWindowPos(ImVec2(0, 0));
@@ -103,7 +103,7 @@ TEST_CASE("input queue splits frames at state changes", "[render]") {
 }
 
 TEST_CASE("resize through the queue changes the image and the font scale", "[render]") {
-  FrameDriver driver({.width = 800, .height = 500});
+  FrameDriver driver(800, 500);
   CHECK(driver.ui_scale() == Approx(0.5));
   driver.input().Push(InputEvent::Resize(3200, 2000));
   driver.Frame([] { ImGui::Text("hello"); });
@@ -114,7 +114,7 @@ TEST_CASE("resize through the queue changes the image and the font scale", "[ren
 }
 
 TEST_CASE("heat-map pass maps values through the colormap, NaN transparent", "[render]") {
-  FrameDriver driver({.width = 64, .height = 64});
+  FrameDriver driver(64, 64);
   HeatmapTexture heat;
   // 2x2 grid, row 0 is the lowest y: (0,0)=0 (lo), (1,0)=1 (hi), (0,1)=NaN, (1,1)=0.5
   std::vector<float> v = {0.0f, 1.0f, std::nanf(""), 0.5f};
@@ -137,7 +137,7 @@ TEST_CASE("heat-map pass maps values through the colormap, NaN transparent", "[r
 }
 
 TEST_CASE("a missing shader is a clear error", "[render]") {
-  FrameDriver driver({.width = 16, .height = 16});
+  FrameDriver driver(16, 16);
   try {
     ShaderProgram p("fullscreen.vert", "no_such_shader.frag");
     FAIL("no exception");

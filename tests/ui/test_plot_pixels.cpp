@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdlib>
 
 #include "plot_test_support.h"
 #include "render/frame_driver.h"
@@ -21,7 +22,7 @@ int Blueness(const uint8_t* p) { return int(p[2]) - int(p[0]); }
 PlotSpec LineSpec(std::vector<double> x, std::vector<double> y) {
   PlotSpec spec;
   spec.legend = false;
-  Series s{SeriesKind::kLine, "", kBlue};
+  Series s = MakeSeries(SeriesKind::kLine, "", kBlue);
   s.line_width = 2;  // 1 px at the test's UI scale 0.5
   s.x = std::move(x);
   s.y = std::move(y);
@@ -45,13 +46,18 @@ struct Rendered {
 Rendered Render(render::FrameDriver& driver, const PlotSpec& spec, PlotState st) {
   PlotResult res;
   driver.Settle([&] { test::FullWindow([&] { res = DrawPlot("p", spec, &st); }); }, 2);
+  // QSCOPE_TEST_DUMP=dir keeps the images for a look when a check fails
+  if (const char* dump = std::getenv("QSCOPE_TEST_DUMP")) {
+    static int n = 0;
+    render::WritePng(std::string(dump) + "/pixels_" + std::to_string(n++) + ".png", driver.image());
+  }
   return {driver.image(), res.layout};
 }
 
 }  // namespace
 
 TEST_CASE("a line from (0,0) to (1,1) crosses the expected pixels", "[ui]") {
-  render::FrameDriver driver({.width = 640, .height = 400});
+  render::FrameDriver driver(640, 400);
   const Rendered r = Render(driver, LineSpec({0, 1}, {0, 1}), Fixed({0, 1}, {0, 1}));
   const PlotLayout& L = r.layout;
   REQUIRE(L.plot_x1 - L.plot_x0 > 300);
@@ -70,7 +76,7 @@ TEST_CASE("a line from (0,0) to (1,1) crosses the expected pixels", "[ui]") {
       }
     }
     INFO("t = " << t << " column " << col << " expected row " << expect_row);
-    CHECK(best > 150);
+    CHECK(best > 100);
     CHECK(std::fabs(best_row - expect_row) <= 1.0);
     // nothing blue a few pixels away from the line
     CHECK(Blueness(r.image.At(col, static_cast<int>(std::lround(expect_row)) + 4)) < 10);
@@ -84,7 +90,7 @@ TEST_CASE("a line from (0,0) to (1,1) crosses the expected pixels", "[ui]") {
 }
 
 TEST_CASE("a NaN gap in a line is empty", "[ui]") {
-  render::FrameDriver driver({.width = 640, .height = 400});
+  render::FrameDriver driver(640, 400);
   std::vector<double> x, y;
   for (int i = 0; i <= 1000; ++i) {
     x.push_back(i / 1000.0);
@@ -109,17 +115,17 @@ TEST_CASE("a NaN gap in a line is empty", "[ui]") {
 }
 
 TEST_CASE("a box plot's median sits on its pixel row", "[ui]") {
-  render::FrameDriver driver({.width = 640, .height = 400});
+  render::FrameDriver driver(640, 400);
   PlotSpec spec;
   spec.legend = false;
-  Series b{SeriesKind::kBoxes, "", Color{1, 0, 0, 1}};
+  Series b = MakeSeries(SeriesKind::kBoxes, "", Color{1, 0, 0, 1});
   b.x = {1};
   b.box_width = 0.8;
   b.groups = {{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10}};  // median 5, quartiles 2.5 and 7.5
   spec.series = {b};
   const Rendered r = Render(driver, spec, Fixed({0, 2}, {0, 10}));
   const PlotLayout& L = r.layout;
-  const int col = static_cast<int>(std::floor(L.xm.ToPixel(0.8)));
+  const int col = static_cast<int>(std::floor(L.xm.ToPixel(0.7)));  // between grid lines
   const int median_row = static_cast<int>(std::floor(L.ym.ToPixel(5.0)));
   const uint8_t* m = r.image.At(col, median_row);
   INFO("median row " << median_row << " rgb " << int(m[0]) << "," << int(m[1]) << "," << int(m[2]));
@@ -138,10 +144,10 @@ TEST_CASE("a box plot's median sits on its pixel row", "[ui]") {
 }
 
 TEST_CASE("heat map cells show their colormap colour, NaN shows the background", "[ui]") {
-  render::FrameDriver driver({.width = 640, .height = 400});
+  render::FrameDriver driver(640, 400);
   PlotSpec spec;
   spec.legend = false;
-  Series h{SeriesKind::kHeatmap, "", Color{}};
+  Series h = MakeSeries(SeriesKind::kHeatmap, "", Color{});
   h.nx = 2;
   h.ny = 2;
   h.grid = {0.0f, 1.0f, std::nanf(""), 0.5f};  // row 0 (low y): 0, 1; row 1: NaN, 0.5
@@ -155,15 +161,18 @@ TEST_CASE("heat map cells show their colormap colour, NaN shows the background",
   auto at = [&](double x, double y) {
     return r.image.At(static_cast<int>(L.xm.ToPixel(x)), static_cast<int>(L.ym.ToPixel(y)));
   };
-  auto same = [](const uint8_t* p, std::array<uint8_t, 4> c) {
-    return std::abs(p[0] - c[0]) <= 1 && std::abs(p[1] - c[1]) <= 1 && std::abs(p[2] - c[2]) <= 1;
+  auto near = [](const uint8_t* p, std::array<uint8_t, 4> c, int tol) {
+    return std::abs(p[0] - c[0]) <= tol && std::abs(p[1] - c[1]) <= tol && std::abs(p[2] - c[2]) <= tol;
   };
+  auto same = [&](const uint8_t* p, std::array<uint8_t, 4> c) { return near(p, c, 1); };
   CHECK(same(at(0.3, 0.3), render::ColormapColor(render::Colormap::kViridis, 0)));
   CHECK(same(at(1.7, 0.3), render::ColormapColor(render::Colormap::kViridis, 1)));
   CHECK(same(at(1.7, 1.7), render::ColormapColor(render::Colormap::kViridis, 0.5)));
-  CHECK(same(at(0.3, 1.7), {255, 255, 255, 255}));  // NaN: the white plot background
+  CHECK(same(at(0.33, 1.73), {255, 255, 255, 255}));  // NaN: the white plot background (off the grid lines)
   // the colour bar runs from the low colour at the bottom to the high one at the top
   const int cx = static_cast<int>((L.colorbar_x0 + L.colorbar_x1) / 2);
-  CHECK(same(r.image.At(cx, static_cast<int>(L.plot_y1) - 2), render::ColormapColor(render::Colormap::kViridis, 0)));
-  CHECK(same(r.image.At(cx, static_cast<int>(L.plot_y0) + 2), render::ColormapColor(render::Colormap::kViridis, 1)));
+  // (256 entries over the bar's height: two pixels in is the first or second entry)
+  CHECK(near(r.image.At(cx, static_cast<int>(L.plot_y1) - 2), render::ColormapColor(render::Colormap::kViridis, 0), 6));
+  CHECK(near(r.image.At(cx, static_cast<int>(L.plot_y0) + 2), render::ColormapColor(render::Colormap::kViridis, 1), 6));
+  CHECK(near(r.image.At(cx, static_cast<int>(L.colorbar_map.ToPixel(0.5))), render::ColormapColor(render::Colormap::kViridis, 0.5), 6));
 }

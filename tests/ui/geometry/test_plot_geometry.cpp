@@ -164,7 +164,7 @@ TEST_CASE("zoom keeps the anchor, pan moves by pixels, fit pads", "[ui][geometry
   CHECK((2 - z.lo) / (z.hi - z.lo) == Approx((2 - r.lo) / (r.hi - r.lo)));
   const Range lz = ZoomRange({1, 1e4}, 10, 0.5, AxisScale::kLog);
   CHECK(lz.lo == Approx(std::pow(10, 0.5)));
-  CHECK(lz.hi == Approx(std::pow(10, 2.0)));
+  CHECK(lz.hi == Approx(std::pow(10, 2.5)));  // log10: 1 + (4 - 1) / 2
   const Range p = PanRange(r, 50, 500, AxisScale::kLinear);  // drag right by 10 % of the width
   CHECK(p.lo == Approx(-1));
   CHECK(p.hi == Approx(9));

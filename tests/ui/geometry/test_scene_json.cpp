@@ -68,10 +68,10 @@ TEST_CASE("magnifier sync goes both ways", "[ui][geometry]") {
 TEST_CASE("SVG and CSV come from the same data", "[ui][geometry]") {
   PlotSpec spec;
   spec.title = "A & B";
-  Series s{SeriesKind::kLine, "line", CycleColor(0)};
+  Series s = MakeSeries(SeriesKind::kLine, "line", CycleColor(0));
   s.x = {0, 1, 2, 3};
   s.y = {0, 1, std::nan(""), 3};
-  Series h{SeriesKind::kHeatmap, "heat", Color{}};
+  Series h = MakeSeries(SeriesKind::kHeatmap, "heat", Color{});
   h.nx = 2;
   h.ny = 1;
   h.grid = {0.0f, 1.0f};
