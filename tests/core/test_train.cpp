@@ -32,18 +32,22 @@ void SmoothProblem(int n, uint64_t seed, Eigen::MatrixXf* x, Eigen::RowVectorXf*
 TEST_CASE("adam matches hand-computed Keras-form steps", "[core][adam]") {
   // reference: the update rule of adam.h evaluated in float64 by a separate Python script
   // (lr 0.01, beta1 0.9, beta2 0.999, epsilon 1e-7)
-  qscope::Adam adam(2, qscope::AdamOptions{});
-  Eigen::VectorXf p(2), g(2);
-  p << 0.5f, -1.0f;
-  const float grads[3][2] = {{0.3f, -2.0f}, {-0.1f, 0.5f}, {0.2f, 0.0f}};
-  const double expected[3][2] = {{0.49000010540814426, -0.9900000158113633},
-                                 {0.48599795972807863, -0.9853053413039776},
-                                 {0.4799671458179456, -0.9816763443059248}};
+  // the third parameter's gradients are ~epsilon-sized, so where epsilon sits matters (the
+  // Kingma & Ba form would give -0.005 after the first step instead of -0.000307)
+  qscope::Adam adam(3, qscope::AdamOptions{});
+  Eigen::VectorXf p(3), g(3);
+  p << 0.5f, -1.0f, 0.0f;
+  const float grads[3][3] = {{0.3f, -2.0f, 1e-7f}, {-0.1f, 0.5f, -2e-7f}, {0.2f, 0.0f, 5e-8f}};
+  const double expected[3][3] = {
+      {0.49000010540814426, -0.9900000158113633, -0.00030653430031715517},
+      {0.48599795972807863, -0.9853053413039776, -6.477888243950868e-05},
+      {0.4799671458179456, -0.9816763443059248, 2.7522277945654636e-05}};
   for (int t = 0; t < 3; ++t) {
-    g << grads[t][0], grads[t][1];
+    g << grads[t][0], grads[t][1], grads[t][2];
     adam.Step(&p, g);
     CHECK(p[0] == Approx(expected[t][0]).margin(2e-7));
     CHECK(p[1] == Approx(expected[t][1]).margin(2e-7));
+    CHECK(p[2] == Approx(expected[t][2]).epsilon(1e-4).margin(1e-9));
   }
   CHECK(adam.steps() == 3);
 }
