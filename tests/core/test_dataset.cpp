@@ -40,7 +40,7 @@ TEST_CASE("random data set: consistent transitions, resets, truncation at 500", 
   CHECK(resets >= terminated);
 }
 
-TEST_CASE("same seed, same data set; other seed, other data", "[core][dataset]") {
+TEST_CASE("same seed gives the same data set, another seed other data", "[core][dataset]") {
   const auto a = CollectRandomDataset(3000, 1), b = CollectRandomDataset(3000, 1),
              c = CollectRandomDataset(3000, 2);
   REQUIRE(std::memcmp(a.state.data(), b.state.data(), a.size() * sizeof(CartPoleState)) == 0);
