@@ -9,3 +9,12 @@ add_executable(qscope_bench_learning bench_learning.cpp)
 target_link_libraries(qscope_bench_learning PRIVATE qscope_core benchmark::benchmark qscope_flags)
 target_compile_options(qscope_bench_learning PRIVATE -O3)
 set_target_properties(qscope_bench_learning PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# Remote display: VNC pointer-to-update latency at 1600x1000 and idle bytes (see bench_serve.cpp).
+if(QSCOPE_GUI AND TARGET qscope_serve)
+  pkg_check_modules(QSCOPE_BENCH_VNCCLIENT REQUIRED IMPORTED_TARGET libvncclient)
+  add_executable(qscope_bench_serve bench_serve.cpp)
+  target_include_directories(qscope_bench_serve PRIVATE ${PROJECT_SOURCE_DIR}/tests/serve)
+  target_link_libraries(qscope_bench_serve PRIVATE qscope_serve PkgConfig::QSCOPE_BENCH_VNCCLIENT qscope_flags)
+  set_target_properties(qscope_bench_serve PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()

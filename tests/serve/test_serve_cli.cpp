@@ -1,0 +1,310 @@
+// `qscope serve` as a process: flag validation, the loopback/password rule, clean shutdown on
+// SIGINT/SIGTERM, and the robustness soak (connect/disconnect churn plus garbage senders while a
+// steady viewer keeps clicking; the server's RSS must stay flat).
+//
+// The soak runs QSCOPE_SERVE_SOAK_SECONDS seconds (default 20; the full run is 60:
+// `QSCOPE_SERVE_SOAK_SECONDS=60 ./qscope_serve_tests "[soak]"`).
+#include <catch2/catch.hpp>
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "support/run_command.h"
+#include "support/temp_dir.h"
+#include "vnc_test_client.h"
+
+namespace {
+
+using qscope::serve::testing::VncTestClient;
+using Clock = std::chrono::steady_clock;
+
+// `qscope serve ...` in the background with its stdout+stderr read through a pipe.
+class ServeProcess {
+ public:
+  explicit ServeProcess(const std::vector<std::string>& args) {
+    int fds[2];
+    REQUIRE(pipe(fds) == 0);
+    pid_ = fork();
+    REQUIRE(pid_ >= 0);
+    if (pid_ == 0) {
+      dup2(fds[1], 1);
+      dup2(fds[1], 2);
+      close(fds[0]);
+      close(fds[1]);
+      std::vector<char*> argv;
+      argv.push_back(const_cast<char*>(QSCOPE_BINARY));
+      argv.push_back(const_cast<char*>("serve"));
+      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      execv(QSCOPE_BINARY, argv.data());
+      _exit(127);
+    }
+    close(fds[1]);
+    out_fd_ = fds[0];
+    fcntl(out_fd_, F_SETFL, O_NONBLOCK);
+  }
+  ~ServeProcess() {
+    if (pid_ > 0 && exit_code_ == -2) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    if (out_fd_ >= 0) close(out_fd_);
+  }
+
+  // Reads output until `pattern` matches (returns the match) or the timeout passes ("").
+  std::string WaitFor(const std::regex& pattern, int timeout_ms, std::smatch* match = nullptr) {
+    const auto end = Clock::now() + std::chrono::milliseconds(timeout_ms);
+    while (Clock::now() < end) {
+      Drain(50);
+      std::smatch m;
+      if (std::regex_search(output_, m, pattern)) {
+        if (match) *match = m;
+        return m.str();
+      }
+    }
+    return "";
+  }
+  void Drain(int ms) {
+    pollfd p{out_fd_, POLLIN, 0};
+    if (poll(&p, 1, ms) > 0) {
+      char buf[4096];
+      ssize_t n;
+      while ((n = read(out_fd_, buf, sizeof buf)) > 0) output_.append(buf, static_cast<size_t>(n));
+    }
+  }
+  // Sends `sig` and waits (bounded) for the exit code; -1 if it did not exit normally.
+  int Signal(int sig, int timeout_ms) {
+    kill(pid_, sig);
+    const auto end = Clock::now() + std::chrono::milliseconds(timeout_ms);
+    while (Clock::now() < end) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        Drain(0);
+        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        return exit_code_;
+      }
+      Drain(20);
+    }
+    return -3;
+  }
+  long RssKb() const {
+    std::ifstream in("/proc/" + std::to_string(pid_) + "/status");
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+    }
+    return -1;
+  }
+  const std::string& output() const { return output_; }
+  pid_t pid() const { return pid_; }
+
+ private:
+  pid_t pid_ = -1;
+  int out_fd_ = -1;
+  int exit_code_ = -2;
+  std::string output_;
+};
+
+int StartedPort(ServeProcess& p) {
+  std::smatch m;
+  p.WaitFor(std::regex("on 127\\.0\\.0\\.1:([0-9]+)"), 60000, &m);
+  return m.empty() ? -1 : std::stoi(m[1]);
+}
+
+// A raw TCP client: optionally does the RFB 3.8 handshake (no auth), then sends random bytes.
+void GarbageClient(int port, uint32_t seed, bool handshake) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  timeval tv{2, 0};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
+  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    close(fd);
+    return;
+  }
+  auto read_n = [&](size_t n) {
+    std::vector<char> b(n);
+    size_t got = 0;
+    while (got < n) {
+      const ssize_t r = recv(fd, b.data() + got, n - got, 0);
+      if (r <= 0) return false;
+      got += static_cast<size_t>(r);
+    }
+    return true;
+  };
+  std::mt19937 rng(seed);
+  if (handshake) {
+    char version[12];
+    if (recv(fd, version, 12, MSG_WAITALL) == 12) {
+      send(fd, "RFB 003.008\n", 12, MSG_NOSIGNAL);
+      unsigned char count = 0;
+      if (recv(fd, &count, 1, MSG_WAITALL) == 1 && count > 0 && read_n(count)) {
+        const unsigned char none = 1;
+        send(fd, &none, 1, MSG_NOSIGNAL);
+        if (read_n(4)) {
+          const unsigned char shared = 1;
+          send(fd, &shared, 1, MSG_NOSIGNAL);
+          read_n(24);  // ServerInit header (the name follows; ignored)
+        }
+      }
+    }
+  }
+  std::vector<unsigned char> junk(256 + rng() % 4096);
+  for (auto& b : junk) b = static_cast<unsigned char>(rng());
+  send(fd, junk.data(), junk.size(), MSG_NOSIGNAL);
+  std::this_thread::sleep_for(std::chrono::milliseconds(rng() % 50));
+  close(fd);
+}
+
+}  // namespace
+
+TEST_CASE("serve cli: bad flags exit 2 with one line naming flag and value", "[serve][cli]") {
+  struct Case {
+    const char* args;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"serve --size 10x10", "--size 10x10"},
+      {"serve --size big", "--size big"},
+      {"serve --port 70000", "--port 70000"},
+      {"serve --web-port -5", "--web-port -5"},
+      {"serve --listen not-an-address", "--listen not-an-address"},
+      {"serve --listen 0.0.0.0", "--listen 0.0.0.0"},
+      {"serve --password-file /nonexistent/pw", "--password-file /nonexistent/pw"},
+      {"serve --max-fps 0", "--max-fps"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.args);
+    const auto r = qscope::test::RunQscope(c.args);
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find(c.expect) != std::string::npos);
+    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+  }
+  // the non-loopback refusal points to the safe way
+  const auto r = qscope::test::RunQscope("serve --listen 0.0.0.0");
+  CHECK(r.output.find("SSH tunnel") != std::string::npos);
+  CHECK(r.output.find("--insecure") != std::string::npos);
+}
+
+TEST_CASE("serve cli: prints one working URL and stops cleanly on SIGTERM and SIGINT", "[serve][cli]") {
+  for (int sig : {SIGTERM, SIGINT}) {
+    ServeProcess p({"--demo", "--port", "0", "--web-port", "0", "--size", "640x400"});
+    std::smatch m;
+    p.WaitFor(std::regex("open (http://127\\.0\\.0\\.1:([0-9]+)/vnc\\.html\\?host=127\\.0\\.0\\.1&port=([0-9]+)"
+                         "&autoconnect=1&resize=remote\\S*)"),
+              60000, &m);
+    INFO(p.output());
+    REQUIRE_FALSE(m.empty());
+    const int vnc_port = std::stoi(m[3]);
+    VncTestClient c;
+    REQUIRE(c.Connect(vnc_port));
+    REQUIRE(c.PumpUntil([&] { return c.updates_received() > 0; }, 20000));
+    CHECK(p.Signal(sig, 10000) == 0);
+    CHECK(p.output().find("stopped") != std::string::npos);
+    CHECK(c.Pump(500) == false);  // the server hung up
+  }
+}
+
+TEST_CASE("serve cli: 8 churning clients and garbage senders do not disturb a steady viewer and RSS stays flat",
+          "[serve][soak]") {
+  const char* env = std::getenv("QSCOPE_SERVE_SOAK_SECONDS");
+  const int seconds = env ? std::max(5, std::atoi(env)) : 20;
+  ServeProcess p({"--demo", "--port", "0", "--web-port", "-1", "--size", "640x400"});
+  const int port = StartedPort(p);
+  INFO(p.output());
+  REQUIRE(port > 0);
+
+  std::atomic<bool> stop{false};
+  std::atomic<long> connects{0}, first_frames{0}, garbage{0};
+  auto churn = [&](int id) {
+    std::mt19937 rng(1000 + id);
+    while (!stop) {
+      VncTestClient c(id % 2 ? "tight zrle raw" : "zrle raw");
+      if (c.Connect(port)) {
+        ++connects;
+        switch (rng() % 3) {
+          case 0: break;  // gone right after the handshake, before any update
+          case 1:         // gone in the middle of the first update
+            c.Pump(static_cast<int>(rng() % 30));
+            break;
+          default:  // wait for a whole frame, wiggle the pointer, then go
+            if (c.PumpUntil([&] { return c.updates_received() > 0; }, 5000)) ++first_frames;
+            c.Pointer(static_cast<int>(rng() % 640), static_cast<int>(rng() % 400), 0);
+            c.Pump(static_cast<int>(rng() % 100));
+        }
+      }
+    }
+  };
+  auto junk = [&](int id) {
+    uint32_t seed = 77 + id;
+    while (!stop) {
+      const uint32_t s = seed++;
+      GarbageClient(port, s, s % 4 != 0);  // a quarter skip the handshake
+      ++garbage;
+    }
+  };
+
+  // the steady viewer: connected the whole time; clicks the button every ~second and must see
+  // the click counter text change every time
+  VncTestClient steady;
+  REQUIRE(steady.Connect(port));
+  REQUIRE(steady.PumpUntil([&] { return steady.updates_received() > 0; }, 20000));
+
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 8; ++i) threads.emplace_back(churn, i);
+  for (int i = 0; i < 2; ++i) threads.emplace_back(junk, i);
+
+  long rss_start = -1, rss_end = -1, rss_max = 0;
+  int clicks_ok = 0, clicks_sent = 0;
+  const auto t0 = Clock::now();
+  while (Clock::now() - t0 < std::chrono::seconds(seconds)) {
+    const std::vector<uint8_t> before = steady.Pixels();
+    REQUIRE(steady.Click(640 / 4, 400 * 3 / 10));
+    ++clicks_sent;
+    if (steady.PumpUntil([&] { return steady.Pixels() != before; }, 5000)) ++clicks_ok;
+    steady.Pump(800);
+    const long rss = p.RssKb();
+    if (Clock::now() - t0 > std::chrono::seconds(seconds / 4) && rss_start < 0) rss_start = rss;
+    rss_max = std::max(rss_max, rss);
+    rss_end = rss;
+  }
+  stop = true;
+  for (auto& t : threads) t.join();
+
+  // a new viewer is still served after all that
+  VncTestClient late;
+  REQUIRE(late.Connect(port));
+  REQUIRE(late.PumpUntil([&] { return late.updates_received() > 0; }, 20000));
+  late.Close();
+
+  WARN("soak " << seconds << " s: " << connects << " connections (" << first_frames << " waited for a frame), "
+               << garbage << " garbage senders, steady viewer " << clicks_ok << "/" << clicks_sent
+               << " clicks seen; RSS " << rss_start << " kB after warm-up, " << rss_end << " kB at the end, max "
+               << rss_max << " kB");
+  CHECK(connects > 8 * seconds / 4);
+  CHECK(garbage > seconds);
+  CHECK(clicks_ok == clicks_sent);
+  CHECK(rss_end - rss_start < 16 * 1024);  // flat: no per-connection leak (16 MB allowance)
+  CHECK(p.Signal(SIGTERM, 15000) == 0);
+}
