@@ -133,6 +133,7 @@ bool ExplorerApp::IsExplorerScene(const std::string& text) {
   return false;
 }
 
+ExplorerSession& ExplorerApp::session() { return *impl_->session; }
 ExplorerState& ExplorerApp::state() { return impl_->session->state(); }
 const ExplorerState& ExplorerApp::state() const { return impl_->session->state(); }
 

@@ -20,7 +20,8 @@
 
 namespace qscope::ui {
 
-struct ExplorerState;  // explorer_state.h: everything a scene stores
+struct ExplorerState;    // explorer_state.h: everything a scene stores
+class ExplorerSession;  // explorer_session.h: the live model behind the panels
 
 struct ExplorerOptions {
   std::string run_dir;   // a run directory (store/run_dir.h); empty: FindDefaultRun()
@@ -64,6 +65,8 @@ class ExplorerApp {
 
   ExplorerState& state();
   const ExplorerState& state() const;
+  // The live model (run, background service, derived data, last widget positions).
+  ExplorerSession& session();
 
  private:
   struct Impl;

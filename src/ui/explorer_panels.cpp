@@ -32,6 +32,11 @@ ExplorerSession& BeginExplorerPanel(PanelContext& ctx) {
 
 void EndExplorerPanel(PanelContext& ctx, ExplorerSession& s) { s.Push(&ctx.app->shared); }
 
+void RecordItem(ExplorerSession& s, const std::string& name) {
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  s.hit_rects[name] = {a.x, a.y, b.x, b.y};
+}
+
 void ProgressLine(const char* label, const SweepStatus& st) {
   if (!st.result && !st.busy) {
     ImGui::TextDisabled("%s: -", label);

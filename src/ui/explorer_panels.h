@@ -17,6 +17,9 @@ ExplorerSession& BeginExplorerPanel(PanelContext& ctx);
 // Writes the state back into the App's shared JSON (so App::SaveScene() sees it).
 void EndExplorerPanel(PanelContext& ctx, ExplorerSession& s);
 
+// Records the last ImGui item's rectangle as s.hit_rects[name].
+void RecordItem(ExplorerSession& s, const std::string& name);
+
 // A thin progress line: "label: 42% (refining)" / "label: done, 0.41 s" / "from cache".
 void ProgressLine(const char* label, const SweepStatus& status);
 
@@ -25,15 +28,6 @@ bool PlotClicked(bool hovered);
 
 // A one-line combo over the four state variables; returns true when changed.
 bool StateVariableCombo(const char* label, StateVariable* v, float width);
-
-// A series of `kind` named `name` (empty: not in the legend) in `color`.
-inline Series MakeSeries(SeriesKind kind, std::string name, Color color = Color{}) {
-  Series s;
-  s.kind = kind;
-  s.name = std::move(name);
-  s.color = color;
-  return s;
-}
 
 // Explorer colours: left / right first action, and darker variants for the nets.
 Color ActionColor(int action, bool net = false);

@@ -5,6 +5,7 @@
 // session directly, without ImGui.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -12,6 +13,7 @@
 
 #include "ui/explorer_model.h"
 #include "ui/explorer_state.h"
+#include "ui/plot_layout.h"
 #include "ui/sweep_service.h"
 
 namespace qscope::ui {
@@ -74,6 +76,17 @@ class ExplorerSession {
 
   // The player's trajectory for the current state (recomputed when its inputs change).
   const Trajectory& trajectory();
+
+  // Where the last frame drew named widgets and plots (pixels), for scripted input (tests, the
+  // benchmark) that has to click them: "iteration_slider", "fixed_x_dot", "find_discontinuities",
+  // "jump0".., "play"; plots "performance", "slice", "mag0"..., "map".
+  struct HitRect {
+    float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    float cx() const { return 0.5f * (x0 + x1); }
+    float cy() const { return 0.5f * (y0 + y1); }
+  };
+  std::map<std::string, HitRect> hit_rects;
+  std::map<std::string, PlotLayout> plot_layouts;
 
   bool Busy() const { return service_->Busy(); }
   void SetOnResult(std::function<void()> f) { service_->SetOnResult(std::move(f)); }

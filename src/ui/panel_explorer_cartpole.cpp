@@ -28,7 +28,9 @@ class ExplorerCartPolePanel final : public ExplorerPanel {
       return;
     }
     // ---- controls ----
-    if (ImGui::Button(st.player_playing ? "pause" : "play")) {
+    const bool toggle = ImGui::Button(st.player_playing ? "pause" : "play");
+    RecordItem(s, "play");
+    if (toggle) {
       if (!st.player_playing && st.player_step >= t.steps()) st.player_step = 0;
       st.player_playing = !st.player_playing;
     }

@@ -29,7 +29,9 @@ class ExplorerMagnifierPanel final : public ExplorerPanel {
 
     // ---- controls ----
     const int find_level = levels - 1;  // the deepest level, -1 = the slice itself
-    if (ImGui::Button("find discontinuities")) {
+    const bool find = ImGui::Button("find discontinuities");
+    RecordItem(s, "find_discontinuities");
+    if (find) {
       s.jumps = s.FindJumps(find_level, 8);
       s.jumps_level = find_level;
     }
@@ -60,7 +62,9 @@ class ExplorerMagnifierPanel final : public ExplorerPanel {
         char row[160];
         std::snprintf(row, sizeof row, "%zu: dQ = %.3g  %s in [%.7g, %.7g]", j + 1, jp.size,
                       jp.action == 0 ? "left " : "right", jp.x0, jp.x1);
-        if (ImGui::Selectable(row)) {
+        const bool picked = ImGui::Selectable(row);
+        RecordItem(s, "jump" + std::to_string(j));
+        if (picked) {
           s.MagnifyJump(s.jumps_level, jp, 0.02);
           s.jumps.clear();
           break;
@@ -107,6 +111,7 @@ class ExplorerMagnifierPanel final : public ExplorerPanel {
       ImGui::SetCursorScreenPos(ImVec2(origin.x + (k - first) * w, origin.y));
       ImGui::PushID(k);
       const PlotResult r = DrawPlot("magnified", plots_[k].spec, &ps, ImVec2(w, avail.y - 1.4f * fs));
+      s.plot_layouts["mag" + std::to_string(k)] = r.layout;
       ImGui::SetCursorScreenPos(ImVec2(origin.x + (k - first) * w + 4, origin.y + avail.y - 1.3f * fs));
       ProgressLine("re-sampled", v.status);
       ImGui::PopID();

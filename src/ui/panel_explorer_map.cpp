@@ -57,7 +57,7 @@ class ExplorerMapPanel final : public ExplorerPanel {
       spec_.y.label = StateVariableName(mg.y_var);
       spec_.colorbar_label = GridQuantityName(st.map_quantity);
       spec_.legend = false;
-      Series h = MakeSeries(SeriesKind::kHeatmap, "map");
+      Series h = MakeSeries(SeriesKind::kHeatmap, "map", Color{});
       h.grid = s.map_values();
       h.nx = mg.nx;
       h.ny = mg.ny;
@@ -71,7 +71,7 @@ class ExplorerMapPanel final : public ExplorerPanel {
     if (spec_.series.empty()) {
       ImGui::TextWrapped("No map yet.");
     } else {
-      DrawPlot("map", spec_, &st.map_plot, ImGui::GetContentRegionAvail());
+      s.plot_layouts["map"] = DrawPlot("map", spec_, &st.map_plot, ImGui::GetContentRegionAvail()).layout;
     }
     EndExplorerPanel(ctx, s);
   }

@@ -33,6 +33,7 @@ class ExplorerPerformancePanel final : public ExplorerPanel {
     ImGui::SameLine();
     ImGui::SetNextItemWidth(16 * fs);
     ImGui::SliderInt("##iteration", &st.iteration, 0, n - 1, "iteration i = %d");
+    RecordItem(s, "iteration_slider");
     ImGui::SameLine();
     if (ImGui::ArrowButton("##next", ImGuiDir_Right)) st.iteration = std::min(n - 1, st.iteration + 1);
     if (!ImGui::IsAnyItemActive() && !ImGui::GetIO().WantTextInput) {
@@ -46,6 +47,7 @@ class ExplorerPerformancePanel final : public ExplorerPanel {
 
     if (built_dir_ != run.dir || built_n_ != n || built_iteration_ != st.iteration) Build(run, st.iteration);
     const PlotResult r = DrawPlot("performance", spec_, &st.perf_plot, ImGui::GetContentRegionAvail());
+    s.plot_layouts["performance"] = r.layout;
     if (PlotClicked(r.hovered)) {
       const double x = r.layout.xm.FromPixel(ImGui::GetIO().MousePos.x);
       st.iteration = std::clamp(static_cast<int>(std::lround(x)), 0, n - 1);

@@ -58,6 +58,7 @@ class ExplorerSlicePanel final : public ExplorerPanel {
       if (shown++ > 0) ImGui::SameLine();
       ImGui::SetNextItemWidth(11 * fs);
       ImGui::SliderScalar(StateVariableName(v), ImGuiDataType_Double, &StateComponent(spec.fixed, v), &lo, &hi, "%.4f");
+      RecordItem(s, std::string("fixed_") + StateVariableName(v));
     }
     ImGui::Checkbox("fitted Q_i+1", &st.show_fitted);
     ImGui::SameLine();
@@ -107,6 +108,7 @@ class ExplorerSlicePanel final : public ExplorerPanel {
     const float strip_h = st.show_strip ? std::floor(2.4f * fs) : 0;
     st.slice_plot.magnifier = !st.magnifiers.empty();
     const PlotResult r = DrawPlot("slice", plot_.spec, &st.slice_plot, ImVec2(avail.x, avail.y - strip_h));
+    s.plot_layouts["slice"] = r.layout;
     if (r.magnifier_changed && !st.magnifiers.empty()) {
       SyncMagnifier(&st.slice_plot, &st.magnifiers[0].plot, true, false);
     }

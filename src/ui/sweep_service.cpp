@@ -77,7 +77,9 @@ SweepService::~SweepService() {
 }
 
 void SweepService::SetOnResult(std::function<void()> on_result) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_lock<std::mutex> lock(mutex_);
+  // a callback still running may use what the caller is about to destroy: wait for it
+  idle_.wait(lock, [&] { return callbacks_running_ == 0; });
   on_result_ = std::move(on_result);
 }
 
@@ -185,6 +187,7 @@ bool SweepService::Busy() const {
 bool SweepService::WaitIdle(double timeout_seconds) const {
   std::unique_lock<std::mutex> lock(mutex_);
   auto idle = [&] {
+    if (callbacks_running_ > 0) return false;
     for (const auto& [name, c] : channels_) {
       if (c.has_request && !c.passes.empty()) return false;
     }
@@ -288,10 +291,12 @@ void SweepService::WorkerLoop() {
     if (merged->full) CachePut(merged);
     ++passes_run_;
     auto callback = on_result_;
-    idle_.notify_all();
+    ++callbacks_running_;
     lock.unlock();
     if (callback) callback();
     lock.lock();
+    --callbacks_running_;
+    idle_.notify_all();
   }
 }
 

@@ -78,7 +78,8 @@ class SweepService {
   bool Busy() const;  // any channel has passes to run
   // Blocks until no channel is busy or the timeout passes; true when idle.
   bool WaitIdle(double timeout_seconds) const;
-  // Called on the worker thread after each published pass.
+  // Called on the worker thread after each published pass (WaitIdle returns only after the
+  // last call ended). Setting it waits for a running call to end.
   void SetOnResult(std::function<void()> on_result);
 
   size_t cache_size() const;
@@ -107,6 +108,7 @@ class SweepService {
   size_t cache_entries_;
   std::function<void()> on_result_;
   bool stop_ = false;
+  int callbacks_running_ = 0;  // on_result_ calls in progress (WaitIdle waits for them)
   // the running pass
   std::string running_channel_;
   uint64_t running_generation_ = 0;

@@ -99,7 +99,7 @@ TEST_CASE("A session computes the slice, finds its jumps and plays a point's epi
   s.slice.points = 1001;
   s.horizon = 500;
   session.Update();
-  CHECK(session.Busy());
+  CHECK(session.service().CurrentKey(kSliceChannel) == session.slice().key);
   REQUIRE(session.service().WaitIdle(60));
   session.Update();
   const SliceView& v = session.slice();

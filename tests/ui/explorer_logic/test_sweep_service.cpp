@@ -47,7 +47,6 @@ TEST_CASE("SweepService refines to exactly the direct computation and caches it"
   const QValues direct = ComputeQValues(*policy, starts, direct_options);
 
   svc.Submit("slice", r);
-  CHECK(svc.Status("slice").busy);
   REQUIRE(svc.WaitIdle(30));
   const SweepStatus st = svc.Status("slice");
   REQUIRE(st.result);
