@@ -8,6 +8,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
+#include <pthread.h>
 #include <rfb/rfb.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -125,6 +126,7 @@ struct RemoteDisplay::Impl {
     int buttons = 0;        // last RFB button mask
     int x = -1, y = -1;     // last pointer position pushed
     bool ctrl = false, alt = false, super = false;
+    bool thread_started = false;  // rfbStartOnHoldClient ran: the client has its own input thread
   };
 
   static Impl* Of(rfbClientPtr cl) { return static_cast<Impl*>(cl->screen->screenData); }
@@ -149,6 +151,10 @@ struct RemoteDisplay::Impl {
       for (int b = 0; b < 3; ++b) {
         if (st->buttons & (1 << b)) self->Push(InputEvent::MouseButton(kImGuiButton[b], false));
       }
+      // LibVNCServer 0.9.14 neither joins nor detaches a client's input thread (only its own
+      // rfbShutdownServer would): every finished viewer would leave its stack behind (~13 kB
+      // RSS per connection, seen in the soak test). This hook runs at the end of that thread.
+      if (st->thread_started && pthread_equal(pthread_self(), cl->client_thread)) pthread_detach(pthread_self());
       delete st;
       cl->clientData = nullptr;
       self->Wake();
@@ -257,7 +263,10 @@ struct RemoteDisplay::Impl {
       }
       std::thread([this, fd] {
         rfbClientPtr cl = rfbNewClient(screen, fd);
-        if (cl && !cl->onHold) rfbStartOnHoldClient(cl);
+        if (cl && !cl->onHold) {
+          if (auto* st = static_cast<ClientState*>(cl->clientData)) st->thread_started = true;
+          rfbStartOnHoldClient(cl);
+        }
         std::lock_guard<std::mutex> lock(handshake_mutex);
         --handshakes;
         handshake_cv.notify_all();

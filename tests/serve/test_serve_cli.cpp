@@ -275,7 +275,8 @@ TEST_CASE("serve cli: 8 churning clients and garbage senders do not disturb a st
   for (int i = 0; i < 8; ++i) threads.emplace_back(churn, i);
   for (int i = 0; i < 2; ++i) threads.emplace_back(junk, i);
 
-  long rss_start = -1, rss_end = -1, rss_max = 0;
+  long rss_start = -1, rss_half = -1, rss_end = -1, rss_max = 0;
+  std::ostringstream rss_series;
   int clicks_ok = 0, clicks_sent = 0;
   const auto t0 = Clock::now();
   while (Clock::now() - t0 < std::chrono::seconds(seconds)) {
@@ -286,6 +287,8 @@ TEST_CASE("serve cli: 8 churning clients and garbage senders do not disturb a st
     steady.Pump(800);
     const long rss = p.RssKb();
     if (Clock::now() - t0 > std::chrono::seconds(seconds / 4) && rss_start < 0) rss_start = rss;
+    if (Clock::now() - t0 > std::chrono::seconds(seconds / 2) && rss_half < 0) rss_half = rss;
+    if (clicks_sent % 5 == 0) rss_series << " " << rss / 1024;
     rss_max = std::max(rss_max, rss);
     rss_end = rss;
   }
@@ -301,10 +304,10 @@ TEST_CASE("serve cli: 8 churning clients and garbage senders do not disturb a st
   WARN("soak " << seconds << " s: " << connects << " connections (" << first_frames << " waited for a frame), "
                << garbage << " garbage senders, steady viewer " << clicks_ok << "/" << clicks_sent
                << " clicks seen; RSS " << rss_start << " kB after warm-up, " << rss_end << " kB at the end, max "
-               << rss_max << " kB");
+               << rss_max << " kB; MB every ~5 s:" << rss_series.str());
   CHECK(connects > 8 * seconds / 4);
   CHECK(garbage > seconds);
   CHECK(clicks_ok == clicks_sent);
-  CHECK(rss_end - rss_start < 16 * 1024);  // flat: no per-connection leak (16 MB allowance)
+  CHECK(rss_end - rss_start < 8 * 1024);  // flat: ~1,100 connections at ~13 kB each would be 14 MB
   CHECK(p.Signal(SIGTERM, 15000) == 0);
 }
