@@ -32,9 +32,9 @@ ExplorerSession& BeginExplorerPanel(PanelContext& ctx) {
 
 void EndExplorerPanel(PanelContext& ctx, ExplorerSession& s) { s.Push(&ctx.app->shared); }
 
-void RecordItem(ExplorerSession& s, const std::string& name) {
+void RecordItem(ExplorerSession& s, const std::string& name, float frame_width) {
   const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-  s.hit_rects[name] = {a.x, a.y, b.x, b.y};
+  s.hit_rects[name] = {a.x, a.y, frame_width > 0 ? a.x + frame_width : b.x, b.y};
 }
 
 void ProgressLine(const char* label, const SweepStatus& st) {

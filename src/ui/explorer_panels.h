@@ -17,8 +17,9 @@ ExplorerSession& BeginExplorerPanel(PanelContext& ctx);
 // Writes the state back into the App's shared JSON (so App::SaveScene() sees it).
 void EndExplorerPanel(PanelContext& ctx, ExplorerSession& s);
 
-// Records the last ImGui item's rectangle as s.hit_rects[name].
-void RecordItem(ExplorerSession& s, const std::string& name);
+// Records the last ImGui item's rectangle as s.hit_rects[name]; `frame_width` > 0 cuts it to
+// the widget's frame (without its label), e.g. a slider's track.
+void RecordItem(ExplorerSession& s, const std::string& name, float frame_width = 0);
 
 // A thin progress line: "label: 42% (refining)" / "label: done, 0.41 s" / "from cache".
 void ProgressLine(const char* label, const SweepStatus& status);

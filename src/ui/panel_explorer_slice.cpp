@@ -58,7 +58,7 @@ class ExplorerSlicePanel final : public ExplorerPanel {
       if (shown++ > 0) ImGui::SameLine();
       ImGui::SetNextItemWidth(11 * fs);
       ImGui::SliderScalar(StateVariableName(v), ImGuiDataType_Double, &StateComponent(spec.fixed, v), &lo, &hi, "%.4f");
-      RecordItem(s, std::string("fixed_") + StateVariableName(v));
+      RecordItem(s, std::string("fixed_") + StateVariableName(v), 11 * fs);
     }
     ImGui::Checkbox("fitted Q_i+1", &st.show_fitted);
     ImGui::SameLine();
