@@ -7,7 +7,8 @@
 // a libvncclient viewer clicks the slider alternately at 20% and 80%, so the bar pixel at 50%
 // flips between grey and blue. Latency = time from sending the press to the first framebuffer
 // update after which that pixel shows the new colour (render + capture + diff + encode + send +
-// decode). Idle: the viewer stays connected and pumps messages; bytes = TCP_INFO bytes received
+// decode), with 400 ms between clicks so that the settling frames of one click do not queue
+// ahead of the next. Idle: the viewer stays connected and pumps messages; bytes = TCP_INFO bytes received
 // over the idle window, scaled to one minute; frames rendered over the window are reported too.
 #include <algorithm>
 #include <chrono>
@@ -70,7 +71,8 @@ int main(int argc, char** argv) {
     return ((c >> 16) & 255) < 120 && (c & 255) > 150;
   };
   std::vector<double> ms;
-  const long frames_before = display.stats().frames_rendered;
+  const RemoteDisplayStats before = display.stats();
+  const long frames_before = before.frames_rendered;
   for (int i = 0; i < samples; ++i) {
     const bool want_blue = !is_blue();
     const int x = static_cast<int>(width * (0.10 + 0.80 * (want_blue ? 0.8 : 0.2)));
@@ -83,9 +85,12 @@ int main(int argc, char** argv) {
       continue;
     }
     ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-    client.Pump(150);  // settling frames (no pixel change) and a pause between samples
+    client.Pump(400);  // let the settling frames after each click finish (3 x ~frame time): isolated clicks
   }
-  const long frames_latency = display.stats().frames_rendered - frames_before;
+  const RemoteDisplayStats after = display.stats();
+  const long frames_latency = after.frames_rendered - frames_before;
+  const double frame_ms = frames_latency > 0 ? (after.render_ms - before.render_ms) / frames_latency : 0;
+  const double capture_ms = frames_latency > 0 ? (after.capture_ms - before.capture_ms) / frames_latency : 0;
   std::sort(ms.begin(), ms.end());
   auto pct = [&](double p) { return ms.empty() ? 0.0 : ms[std::min(ms.size() - 1, static_cast<size_t>(p * (ms.size() - 1) + 0.5))]; };
 
@@ -103,6 +108,8 @@ int main(int argc, char** argv) {
               height, encodings.c_str(), ms.size(), samples, frames_latency);
   std::printf("pointer->update latency: median %.1f ms, p95 %.1f ms, min %.1f ms, max %.1f ms (targets: median <= 50, p95 <= 120)\n",
               pct(0.5), pct(0.95), ms.empty() ? 0 : ms.front(), ms.empty() ? 0 : ms.back());
+  std::printf("server side per frame: render %.1f ms, capture+diff+copy %.1f ms (rest: queueing, encode, loopback, decode)\n",
+              frame_ms, capture_ms);
   std::printf("idle: %lld bytes, %ld updates, %ld frames rendered in %.0f s -> %.0f bytes per idle minute\n", idle_bytes,
               idle_updates, idle_frames, idle_seconds, idle_bytes * 60.0 / idle_seconds);
   client.Close();

@@ -97,7 +97,7 @@ struct RemoteDisplay::Impl {
   int resize_w = 0, resize_h = 0;  // pending remote resize (0 = none)
 
   std::atomic<long> frames_rendered{0}, updates_marked{0}, clients_accepted{0}, input_events{0},
-      input_dropped{0}, resizes{0};
+      input_dropped{0}, resizes{0}, render_us{0}, capture_us{0};
   std::atomic<int> clients_connected{0};
   std::mutex clients_mutex;
   std::condition_variable clients_cv;
@@ -519,8 +519,13 @@ void RemoteDisplay::Run() {
     }
     last_frame = Clock::now();
     driver.Frame(draw);
+    const auto rendered = Clock::now();
     ++d.frames_rendered;
     if (driver.Capture()) d.Publish(driver.image(), driver.changed_rect());
+    using std::chrono::duration_cast;
+    using std::chrono::microseconds;
+    d.render_us += duration_cast<microseconds>(rendered - last_frame).count();
+    d.capture_us += duration_cast<microseconds>(Clock::now() - rendered).count();
   }
   // stop taking input before the driver goes away
   d.stop = true;
@@ -556,6 +561,8 @@ RemoteDisplayStats RemoteDisplay::stats() const {
   s.input_events = d.input_events;
   s.input_dropped_view_only = d.input_dropped;
   s.resizes = d.resizes;
+  s.render_ms = d.render_us.load() / 1000.0;
+  s.capture_ms = d.capture_us.load() / 1000.0;
   std::lock_guard<std::mutex> lock(d.fb_mutex);
   s.width = d.fb_width;
   s.height = d.fb_height;

@@ -38,6 +38,8 @@ struct RemoteDisplayStats {
   long input_events = 0;         // events pushed into the input queue
   long input_dropped_view_only = 0;  // pointer/key/resize events dropped from view-only clients
   long resizes = 0;              // framebuffer size changes
+  double render_ms = 0;          // total time in FrameDriver::Frame (ImGui + llvmpipe)
+  double capture_ms = 0;         // total time in Capture + copying the changed rectangle
   int width = 0, height = 0;     // current framebuffer size
 };
 
