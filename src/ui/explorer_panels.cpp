@@ -48,7 +48,7 @@ void ProgressLine(const char* label, const SweepStatus& st) {
   } else if (st.from_cache) {
     ImGui::Text("%s: done (from cache)", label);
   } else if (st.result) {
-    ImGui::Text("%s: done, %zu points, %.2f s", label, st.result->indices.size(), st.result->seconds);
+    ImGui::Text("%s: done, %zu points", label, st.result->indices.size());
   }
 }
 

@@ -116,6 +116,11 @@ void ExplorerSession::Update() {
   // the 2-D map, only when asked for
   if (!state_.map_enabled) {
     service_->Clear(kMapChannel);
+    if (!map_values_.empty()) {
+      map_values_.clear();
+      map_result_seen_.reset();
+      ++map_version_;
+    }
     return;
   }
   const std::string key = MapKey(state_, run_);

@@ -47,6 +47,7 @@ class ExplorerMapPanel final : public ExplorerPanel {
     if (st.map_enabled) ProgressLine("map", s.map_status());
     else ImGui::TextDisabled("(tick compute: %d x %d rollouts pairs)", g.nx, g.ny);
 
+    if (s.map_values().empty()) spec_.series.clear();
     if (!s.map_values().empty() && version_ != s.map_version()) {
       version_ = s.map_version();
       const GridSpec& mg = s.map_grid();

@@ -62,8 +62,10 @@ class ExplorerPolicyPanel final : public ExplorerPanel {
       ProgressLine(("magnifier " + std::to_string(i)).c_str(), s.magnifier_views()[i].status);
     }
     if (st.map_enabled) ProgressLine("2-D map", s.map_status());
-    ImGui::TextDisabled("cached views: %zu, passes run: %lld", s.service().cache_size(),
-                        static_cast<long long>(s.service().passes_run()));
+    ImGui::TextDisabled("cached views: %zu", s.service().cache_size());
+    if (s.slice().shown && s.slice().shown->full) {
+      ImGui::TextDisabled("slice: %lld transitions simulated", static_cast<long long>(s.slice().shown->q.total_steps));
+    }
     ImGui::TextDisabled("run: %s", s.run().dir.empty() ? "(none)" : s.run().dir.c_str());
     EndExplorerPanel(ctx, s);
   }
