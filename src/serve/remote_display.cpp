@@ -300,6 +300,20 @@ struct RemoteDisplay::Impl {
     freeaddrinfo(res);
   }
 
+  // LibVNCServer gives the pointer to whichever client holds a button, before it checks
+  // viewOnly: a view-only viewer holding a button down would lock everybody else's pointer out.
+  // Called from the render loop (at least every 100 ms); the iterator keeps each client alive.
+  void ReleaseViewOnlyPointerGrab() {
+    rfbClientIteratorPtr it = rfbGetClientIterator(screen);
+    while (rfbClientPtr cl = rfbClientIteratorNext(it)) {
+      if (cl == screen->pointerClient && cl->viewOnly) {
+        screen->pointerClient = nullptr;
+        ++input_dropped;
+      }
+    }
+    rfbReleaseClientIterator(it);
+  }
+
   // ---- render thread ---------------------------------------------------------------------
   // Copies the changed rectangle of the capture into the served framebuffer and marks it.
   void Publish(const render::RgbaImage& image, render::PixelRect r) {
@@ -495,6 +509,7 @@ void RemoteDisplay::Run() {
       std::swap(rh, d.resize_h);
     }
     if (rw > 0) driver.input().Push(InputEvent::Resize(rw, rh));
+    if (!d.password_list.empty()) d.ReleaseViewOnlyPointerGrab();
     const bool busy = d.app.busy && d.app.busy();
     if (!driver.WantsFrame() && !busy) {
       // idle: sleep until a client callback wakes us (input, resize, stop); the timeout only

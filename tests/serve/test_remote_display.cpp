@@ -220,6 +220,7 @@ TEST_CASE("serve: view-only viewers cannot click and type or resize", "[serve]")
   REQUIRE(viewer.Key(XK_a, true));
   REQUIRE(viewer.Key(XK_a, false));
   REQUIRE(viewer.RequestSize(800, 600));
+  REQUIRE(viewer.Pointer(kW / 2, kH / 2, 1));  // holds a button down and never lets go
   viewer.Pump(800);
   CHECK(server.state.clicks.load() == 0);
   CHECK(server.state.value.load() == 0.25f);
