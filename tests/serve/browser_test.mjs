@@ -154,6 +154,43 @@ try {
   const code = await server.stop();
   server = null;
   if (code !== 0) throw new Error(`qscope serve exited with ${code} after SIGTERM`);
+  await page.close();
+
+  // the explorer itself, as `qscope serve` shows it by default
+  server = startServer([]);
+  const explorerUrl = await server.url;
+  if (/no explorer/.test(server.output())) {
+    console.log('note: this build has no explorer; explorer screenshot skipped');
+  } else {
+    const page2 = await context.newPage();
+    await page2.goto(explorerUrl);
+    await page2.waitForSelector('html.noVNC_connected', { timeout: 30000 });
+    await waitFor('the explorer at the viewport size', async () =>
+      page2.evaluate(([w, h]) => {
+        const c = document.querySelector('#noVNC_container canvas');
+        return c && c.width === w && c.height === h;
+      }, [viewport.width, viewport.height]));
+    // not a blank picture: many distinct colours over a grid of samples
+    const distinct = await waitFor('explorer content', async () => {
+      const n = await page2.evaluate(() => {
+        const c = document.querySelector('#noVNC_container canvas');
+        const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+        const seen = new Set();
+        for (let y = 0; y < c.height; y += 7) for (let x = 0; x < c.width; x += 7) {
+          const i = (y * c.width + x) * 4;
+          seen.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
+        }
+        return seen.size;
+      });
+      return n > 20 ? n : null;
+    }, 30000);
+    await page2.waitForTimeout(3000);  // background results (coarse, then refined)
+    await page2.screenshot({ path: join(shots, 'remote_display_explorer.png') });
+    console.log(`explorer served: ${distinct} distinct colours sampled; screenshot remote_display_explorer.png`);
+  }
+  const code2 = await server.stop();
+  server = null;
+  if (code2 !== 0) throw new Error(`qscope serve (explorer) exited with ${code2} after SIGTERM`);
   console.log('PASS: noVNC session, remote resize, slider drag; screenshots in ' + shots);
 } catch (e) {
   failed = true;
