@@ -277,13 +277,23 @@ TEST_CASE("serve cli: 8 churning clients and garbage senders do not disturb a st
 
   long rss_start = -1, rss_half = -1, rss_end = -1, rss_max = 0;
   std::ostringstream rss_series;
-  int clicks_ok = 0, clicks_sent = 0;
+  int clicks_ok = 0, clicks_sent = 0, click_retries = 0;
   const auto t0 = Clock::now();
   while (Clock::now() - t0 < std::chrono::seconds(seconds)) {
+    // The garbage senders are full-control clients (no password): their random bytes include
+    // pointer events, and LibVNCServer gives the pointer to whichever client holds a button, so
+    // a click can be ignored while a garbage client holds one (until it disconnects, < 60 ms).
+    // A click is therefore retried up to 3 times; the picture must change every time.
     const std::vector<uint8_t> before = steady.Pixels();
-    REQUIRE(steady.Click(640 / 4, 400 * 3 / 10));
     ++clicks_sent;
-    if (steady.PumpUntil([&] { return steady.Pixels() != before; }, 5000)) ++clicks_ok;
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      if (attempt > 0) ++click_retries;
+      REQUIRE(steady.Click(640 / 4, 400 * 3 / 10));
+      if (steady.PumpUntil([&] { return steady.Pixels() != before; }, 3000)) {
+        ++clicks_ok;
+        break;
+      }
+    }
     steady.Pump(800);
     const long rss = p.RssKb();
     if (Clock::now() - t0 > std::chrono::seconds(seconds / 4) && rss_start < 0) rss_start = rss;
@@ -303,7 +313,7 @@ TEST_CASE("serve cli: 8 churning clients and garbage senders do not disturb a st
 
   WARN("soak " << seconds << " s: " << connects << " connections (" << first_frames << " waited for a frame), "
                << garbage << " garbage senders, steady viewer " << clicks_ok << "/" << clicks_sent
-               << " clicks seen; RSS " << rss_start << " kB after warm-up, " << rss_end << " kB at the end, max "
+               << " clicks seen (" << click_retries << " retried); RSS " << rss_start << " kB after warm-up, " << rss_end << " kB at the end, max "
                << rss_max << " kB; MB every ~5 s:" << rss_series.str());
   CHECK(connects > 8 * seconds / 4);
   CHECK(garbage > seconds);
