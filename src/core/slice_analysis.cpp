@@ -16,7 +16,7 @@ std::vector<SliceJump> FindLargestJumps(const std::vector<double>& xs,
     if (y.size() != xs.size()) throw std::invalid_argument("FindLargestJumps: size mismatch");
     for (size_t i = 0; i + 1 < y.size(); ++i) {
       const double d = std::fabs(y[i + 1] - y[i]);
-      if (!std::isfinite(d)) continue;
+      if (!std::isfinite(d) || d <= 0) continue;  // flat pairs are no jumps
       all.push_back({static_cast<int>(i), static_cast<int>(a), xs[i], xs[i + 1], d});
     }
   }

@@ -17,7 +17,7 @@ struct SliceJump {
 
 // The `count` largest |y[i+1] - y[i]| of the curves (one per action), largest first. A jump is
 // skipped when a larger one already listed lies within `min_separation` points of it (either
-// curve), so one discontinuity is listed once. Non-finite values are skipped.
+// curve), so one discontinuity is listed once. Non-finite values and flat pairs are skipped.
 std::vector<SliceJump> FindLargestJumps(const std::vector<double>& xs,
                                         const std::vector<std::vector<double>>& curves,
                                         int count, int min_separation = 2);
