@@ -25,3 +25,19 @@ if(QSCOPE_GUI AND TARGET qscope_ui)
   target_link_libraries(qscope_bench_explorer PRIVATE qscope_ui qscope_flags)
   set_target_properties(qscope_bench_explorer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
+
+# Rendering: plot frame time at 1600x1000 (3 x 10,000 points) and `qscope shot` cold start.
+if(QSCOPE_GUI AND TARGET qscope_ui)
+  add_executable(qscope_bench_render bench_render.cpp)
+  target_link_libraries(qscope_bench_render PRIVATE qscope_ui benchmark::benchmark qscope_flags)
+  target_compile_definitions(qscope_bench_render PRIVATE QSCOPE_BINARY="$<TARGET_FILE:qscope>")
+  add_dependencies(qscope_bench_render qscope)
+  set_target_properties(qscope_bench_render PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()
+
+# The explorer: slider change -> coarse / full slice on screen, UI frame times while computing.
+if(QSCOPE_GUI AND TARGET qscope_ui)
+  add_executable(qscope_bench_explorer bench_explorer.cpp)
+  target_link_libraries(qscope_bench_explorer PRIVATE qscope_ui qscope_flags)
+  set_target_properties(qscope_bench_explorer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()

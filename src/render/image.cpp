@@ -38,7 +38,11 @@ PixelRect ChangedRect(const RgbaImage& before, const RgbaImage& after) {
   return {x0, y0, x1, y1};
 }
 
+// zlib level 4 instead of stb's 8: about half the encoding time for screenshots a few % larger
+static void FastPngCompression() { stbi_write_png_compression_level = 4; }
+
 void WritePng(const std::string& path, const RgbaImage& image) {
+  FastPngCompression();
   if (image.width <= 0 || image.height <= 0) throw std::runtime_error(path + ": empty image");
   if (!stbi_write_png(path.c_str(), image.width, image.height, 4, image.pixels.data(), image.width * 4)) {
     throw std::runtime_error(path + ": cannot write PNG");
@@ -50,6 +54,7 @@ static void AppendBytes(void* context, void* data, int size) {
 }
 
 std::string EncodePng(const RgbaImage& image) {
+  FastPngCompression();
   std::string out;
   stbi_write_png_to_func(AppendBytes, &out, image.width, image.height, 4, image.pixels.data(), image.width * 4);
   return out;

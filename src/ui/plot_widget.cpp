@@ -197,11 +197,16 @@ void DrawSeries(ImDrawList* dl, const PlotSpec& spec, const PlotState& st, const
         const size_t n = std::min(s.x.size(), s.y.size());
         const Marker m = s.marker == Marker::kNone ? Marker::kCircle : s.marker;
         const float r = s.marker_size * scale;
+        // thousands of small markers: without the anti-aliasing fringe a filled marker is a
+        // third of the triangles (llvmpipe's cost is per triangle); large ones keep it
+        const ImDrawListFlags flags = dl->Flags;
+        if (r < 4) dl->Flags &= ~ImDrawListFlags_AntiAliasedFill;
         for (size_t i : DecimateScatter(s.x.data(), s.y.data(), n, xm, ym, L.plot_x0 - r, L.plot_y0 - r,
                                         L.plot_x1 + r, L.plot_y1 + r)) {
           DrawMarker(dl, ImVec2(static_cast<float>(xm.ToPixel(s.x[i])), static_cast<float>(ym.ToPixel(s.y[i]))), m, r,
                      col);
         }
+        dl->Flags = flags;
         break;
       }
       case SeriesKind::kBoxes: {
