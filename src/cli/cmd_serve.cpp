@@ -3,6 +3,7 @@
 #include <signal.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <thread>
 
@@ -33,6 +34,7 @@ void RunServe(ServeArgs& a) {
     throw UsageError(e.flag(), e.value(), e.why());
   }
   if (a.demo && !a.run.empty()) throw UsageError("--run", a.run, "cannot be combined with --demo");
+  if (!a.run.empty() && !std::filesystem::is_directory(a.run)) throw UsageError("--run", a.run, "not a directory");
 
   // the demo, or the explorer (created on the render thread: it needs the frame driver's fonts)
   serve::DemoState demo_state;

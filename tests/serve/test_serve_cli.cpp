@@ -193,6 +193,7 @@ TEST_CASE("serve cli: bad flags exit 2 with one line naming flag and value", "[s
       {"serve --listen 0.0.0.0", "--listen 0.0.0.0"},
       {"serve --password-file /nonexistent/pw", "--password-file /nonexistent/pw"},
       {"serve --max-fps 0", "--max-fps"},
+      {"serve --run /nonexistent/run", "--run /nonexistent/run"},
   };
   for (const Case& c : cases) {
     INFO(c.args);
