@@ -34,10 +34,3 @@ if(QSCOPE_GUI AND TARGET qscope_ui)
   add_dependencies(qscope_bench_render qscope)
   set_target_properties(qscope_bench_render PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
-
-# The explorer: slider change -> coarse / full slice on screen, UI frame times while computing.
-if(QSCOPE_GUI AND TARGET qscope_ui)
-  add_executable(qscope_bench_explorer bench_explorer.cpp)
-  target_link_libraries(qscope_bench_explorer PRIVATE qscope_ui qscope_flags)
-  set_target_properties(qscope_bench_explorer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-endif()
