@@ -1,6 +1,10 @@
 #include "ui/sweep_service.h"
 
 #include <algorithm>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <chrono>
 
 namespace qscope::ui {
@@ -225,6 +229,9 @@ void SweepService::CachePut(std::shared_ptr<const SweepResult> r) {
 }
 
 void SweepService::WorkerLoop() {
+  // below the UI thread: on 2 cores the frames must win over the rollouts (Linux niceness is
+  // per thread and inherited by the rollout threads ParallelFor starts from here)
+  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 2);
   std::unique_lock<std::mutex> lock(mutex_);
   while (!stop_) {
     // the pending pass of highest priority (ties: channel name order)
