@@ -112,7 +112,7 @@ TEST_CASE("RecordTrajectory follows a stochastic rollout lane's stream", "[core]
   }
 }
 
-TEST_CASE("GridStarts rows are slices along x; GridValues picks the quantity", "[core][explore]") {
+TEST_CASE("GridStarts rows are slices along x and GridValues picks the quantity", "[core][explore]") {
   GridSpec g;
   g.nx = 7;
   g.ny = 5;

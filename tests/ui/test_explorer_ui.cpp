@@ -59,7 +59,7 @@ struct Explorer {
 
 }  // namespace
 
-TEST_CASE("explorer: clicking the performance plot picks that iteration; arrows step", "[ui][explorer]") {
+TEST_CASE("explorer: clicking the performance plot picks that iteration and arrows step", "[ui][explorer]") {
   Explorer e;
   const int n = e.s().run().num_iterations();
   const PlotLayout& L = e.Layout("performance");

@@ -51,7 +51,7 @@ TEST_CASE("left drag pans by the dragged distance", "[ui]") {
   CHECK_FALSE(h.state.auto_fit);
 }
 
-TEST_CASE("wheel zooms about the mouse; over an axis only that axis", "[ui]") {
+TEST_CASE("wheel zooms about the mouse, over an axis only that axis", "[ui]") {
   Harness h;
   h.driver.input().Push(render::InputEvent::MouseMove(h.Px(0.5), h.Py(2)));
   h.driver.input().Push(render::InputEvent::Wheel(0, 1));
