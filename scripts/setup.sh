@@ -21,8 +21,18 @@ PACKAGES=(
 )
 EXTRA_PACKAGES_FILE=scripts/packages-extra.txt  # optional, one name per line
 
+# nodejs and npm may come from outside Debian (the machine image's Node.js bundles npm, and
+# then Debian's npm package conflicts with it): a working command counts as installed.
+have_command_for() {
+  case "$1" in
+    nodejs) command -v node >/dev/null ;;
+    npm) command -v npm >/dev/null ;;
+    *) return 1 ;;
+  esac
+}
 missing=()
 for p in "${PACKAGES[@]}"; do
+  have_command_for "$p" && continue
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ -f "$EXTRA_PACKAGES_FILE" ]; then
