@@ -8,6 +8,7 @@ add_library(qscope_serve STATIC
   remote_display.cpp
   serve_options.cpp
   static_http.cpp
+  tcp_listen.cpp
 )
 target_include_directories(qscope_serve PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(qscope_serve PRIVATE QSCOPE_NOVNC_DIR="/usr/share/novnc")

@@ -24,6 +24,7 @@
 #include "render/input_queue.h"
 #include "serve/keysym_text.h"
 #include "serve/static_http.h"
+#include "serve/tcp_listen.h"
 
 namespace qscope::serve {
 namespace {
@@ -278,26 +279,7 @@ struct RemoteDisplay::Impl {
   }
 
   void Bind(const std::string& address, int port) {
-    addrinfo hints{};
-    hints.ai_family = AF_UNSPEC;
-    hints.ai_socktype = SOCK_STREAM;
-    hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
-    addrinfo* res = nullptr;
-    const std::string host = address == "localhost" ? "127.0.0.1" : address;
-    if (getaddrinfo(host.c_str(), std::to_string(port).c_str(), &hints, &res) != 0 || !res) {
-      throw std::runtime_error("cannot resolve " + address);
-    }
-    listen_fd = socket(res->ai_family, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    const int one = 1;
-    if (listen_fd >= 0) setsockopt(listen_fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-    if (listen_fd < 0 || bind(listen_fd, res->ai_addr, res->ai_addrlen) != 0 || listen(listen_fd, 32) != 0) {
-      const std::string err = std::strerror(errno);
-      freeaddrinfo(res);
-      if (listen_fd >= 0) close(listen_fd);
-      listen_fd = -1;
-      throw std::runtime_error("cannot listen for VNC on " + address + ":" + std::to_string(port) + ": " + err);
-    }
-    freeaddrinfo(res);
+    listen_fd = ListenTcp(address, port, 32, "", "cannot listen for VNC");
   }
 
   // LibVNCServer gives the pointer to whichever client holds a button, before it checks

@@ -1,4 +1,5 @@
 #include "serve/static_http.h"
+#include "serve/tcp_listen.h"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -86,25 +87,7 @@ bool UrlDecode(const std::string& in, std::string* out) {
 StaticHttpServer::StaticHttpServer(const std::string& root, const std::string& address, int port,
                                    std::string redirect_root)
     : root_(root), redirect_root_(std::move(redirect_root)) {
-  addrinfo hints{};
-  hints.ai_family = AF_UNSPEC;
-  hints.ai_socktype = SOCK_STREAM;
-  hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
-  addrinfo* res = nullptr;
-  const std::string host = address == "localhost" ? "127.0.0.1" : address;
-  if (getaddrinfo(host.c_str(), std::to_string(port).c_str(), &hints, &res) != 0 || !res) {
-    throw std::runtime_error("web server: cannot resolve " + address);
-  }
-  listen_fd_ = socket(res->ai_family, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  const int one = 1;
-  setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-  if (listen_fd_ < 0 || bind(listen_fd_, res->ai_addr, res->ai_addrlen) != 0 || listen(listen_fd_, 64) != 0) {
-    const std::string err = std::strerror(errno);
-    freeaddrinfo(res);
-    if (listen_fd_ >= 0) close(listen_fd_);
-    throw std::runtime_error("web server: cannot listen on " + address + ":" + std::to_string(port) + ": " + err);
-  }
-  freeaddrinfo(res);
+  listen_fd_ = ListenTcp(address, port, 64, "web server: ", "cannot listen");
   sockaddr_storage bound{};
   socklen_t len = sizeof bound;
   getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&bound), &len);
