@@ -101,12 +101,11 @@ void BM_RolloutGreedyNet(benchmark::State& state) {
 }
 BENCHMARK(BM_RolloutGreedyNet)->ArgsProduct({{1, 0}, {0, 1}})->ArgNames({"threads", "simd"})->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The explorer's and the figures' workload: a 10,000-point theta slice, both first actions,
-// K = 1000, under the greedy net (target <= 0.4 s).
-void BM_SliceGreedyNet10k(benchmark::State& state) {
-  GreedyNetPolicy policy(BalancingNet());
+// Times a theta slice of `points` start states, both first actions, K = 1000; the trig mode
+// is the benchmark's argument.
+void RunSliceBenchmark(benchmark::State& state, const Policy& policy, int points) {
   SliceSpec spec;
-  spec.points = 10000;
+  spec.points = points;
   const auto starts = SliceStarts(spec);
   QValueOptions opt;
   opt.trig = static_cast<TrigMode>(state.range(0));
@@ -118,22 +117,17 @@ void BM_SliceGreedyNet10k(benchmark::State& state) {
   }
   state.SetItemsProcessed(steps);
 }
+
+// The explorer's and the figures' workload: a 10,000-point theta slice under the greedy net
+// (target <= 0.4 s).
+void BM_SliceGreedyNet10k(benchmark::State& state) {
+  RunSliceBenchmark(state, GreedyNetPolicy(BalancingNet()), 10000);
+}
 BENCHMARK(BM_SliceGreedyNet10k)->Arg(0)->Arg(1)->ArgName("simd")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // 200,000-point anti-angle theta slice (the numpy peer comparison, in-process part).
 void BM_SliceAntiAngle200k(benchmark::State& state) {
-  AntiAnglePolicy policy;
-  SliceSpec spec;
-  spec.points = 200000;
-  const auto starts = SliceStarts(spec);
-  QValueOptions opt;
-  opt.trig = static_cast<TrigMode>(state.range(0));
-  int64_t steps = 0;
-  for (auto _ : state) {
-    const QValues q = ComputeQValues(policy, starts, opt);
-    steps += q.total_steps;
-  }
-  state.SetItemsProcessed(steps);
+  RunSliceBenchmark(state, AntiAnglePolicy{}, 200000);
 }
 BENCHMARK(BM_SliceAntiAngle200k)->Arg(0)->Arg(1)->ArgName("simd")->Unit(benchmark::kMillisecond)->UseRealTime();
 
