@@ -2,7 +2,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(qscope VERSION 0.1.0 LANGUAGES C CXX)
 
-set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD 20)  # designated initialisers
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
@@ -12,6 +12,7 @@ endif()
 
 option(QSCOPE_GUI "Build the render/ui/serve layers and their subcommands (needs OSMesa, ImGui)" ON)
 option(QSCOPE_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+option(QSCOPE_WERROR "Treat warnings as errors (CI sets it)" OFF)
 option(QSCOPE_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(QSCOPE_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(QSCOPE_BUILD_BENCH "Build the Google Benchmark programs" ON)
@@ -23,6 +24,15 @@ target_compile_options(qscope_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow 
                                               -fno-fast-math)
 if(QSCOPE_NATIVE)
   target_compile_options(qscope_flags INTERFACE -march=native)
+endif()
+# Two false positives of GCC 12 inside its own headers, both fixed in GCC 13: '__Y may be used
+# uninitialized' in avx512fintrin.h when Eigen's AVX-512 code is inlined (bug 105593), and
+# -Wrestrict on std::string assignment from a literal in C++20 (bug 105651).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(qscope_flags INTERFACE -Wno-maybe-uninitialized -Wno-restrict)
+endif()
+if(QSCOPE_WERROR)
+  target_compile_options(qscope_flags INTERFACE -Werror)
 endif()
 if(QSCOPE_SANITIZE)
   target_compile_options(qscope_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)

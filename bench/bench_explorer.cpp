@@ -33,7 +33,7 @@ double Median(std::vector<double> v) {
 int main(int argc, char** argv) {
   const int trials = argc > 1 ? std::atoi(argv[1]) : 7;
   const int threads = argc > 2 ? std::atoi(argv[2]) : 0;
-  render::FrameDriver driver({.width = 1600, .height = 1000});
+  render::FrameDriver driver(1600, 1000);
   ui::ExplorerApp app({.run_dir = "default", .num_threads = threads});
   ui::ExplorerState& st = app.state();
   st.policy.kind = ui::PolicyKind::kGreedy;
@@ -48,8 +48,8 @@ int main(int argc, char** argv) {
   app.WaitIdle(60);
   for (int i = 0; i < 3; ++i) driver.Frame(draw);
   ui::ExplorerSession& s = app.session();
-  std::printf("run %s, iteration %d, %d points, K = %d, rollout threads %d\n", s.run().dir.c_str(), st.iteration,
-              st.slice.points, st.horizon, threads);
+  std::printf("run %s, iteration %d, %d points, K = %d, rollout threads %d\n", s.run().dir.c_str(),
+              st.iteration, st.slice.points, st.horizon, threads);
 
   std::vector<double> coarse_ms, full_ms, frame_ms;
   double worst_frame = 0;
@@ -77,7 +77,8 @@ int main(int argc, char** argv) {
       const ui::SliceView& v = s.slice();
       const bool shown = v.key == key && !v.stale && !v.curves.xs.empty();
       if (shown && coarse < 0) coarse = Ms(Clock::now() - t0);
-      if (shown && v.curves.xs.size() == static_cast<size_t>(st.slice.points)) full = Ms(Clock::now() - t0);
+      if (shown && v.curves.xs.size() == static_cast<size_t>(st.slice.points))
+        full = Ms(Clock::now() - t0);
       frame_ms.push_back(fm);
       worst_frame = std::max(worst_frame, fm);
       next += period;
@@ -85,11 +86,13 @@ int main(int argc, char** argv) {
     }
     coarse_ms.push_back(coarse);
     full_ms.push_back(full);
-    std::printf("trial %d: theta_dot = %+.3f  coarse on screen %.0f ms  full on screen %.0f ms\n", t,
-                st.slice.fixed.theta_dot, coarse, full);
+    std::printf("trial %d: theta_dot = %+.3f  coarse on screen %.0f ms  full on screen %.0f ms\n",
+                t, st.slice.fixed.theta_dot, coarse, full);
   }
-  std::printf("median: coarse slice on screen %.0f ms (target <= 100), full 10,000-point slice %.0f ms (target <= "
-              "1000), UI frame while computing %.1f ms (max %.1f, target < 33), %zu frames\n",
-              Median(coarse_ms), Median(full_ms), Median(frame_ms), worst_frame, frame_ms.size());
+  std::printf(
+      "median: coarse slice on screen %.0f ms (target <= 100), full 10,000-point slice %.0f ms "
+      "(target <= "
+      "1000), UI frame while computing %.1f ms (max %.1f, target < 33), %zu frames\n",
+      Median(coarse_ms), Median(full_ms), Median(frame_ms), worst_frame, frame_ms.size());
   return 0;
 }

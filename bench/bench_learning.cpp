@@ -3,7 +3,6 @@
 // BSF-NFQ-real-dyn iteration (20,000 rollouts of K = 1000 + fit + 1,000 x 5,000 evaluation).
 // Counters are seconds or milliseconds as named. The PyTorch peer is bench/torch_fit_peer.py.
 #include <benchmark/benchmark.h>
-
 #include <time.h>
 
 #include <chrono>
@@ -20,7 +19,9 @@ namespace qscope {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double Since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 // CPU seconds of the whole process (all threads): on a shared machine wall time includes
 // other people's work, CPU time does not.
 double ProcessCpu() {
@@ -43,7 +44,8 @@ QNetWeights BalancingNet() {
   Rng rng(1234);
   const float u[4] = {0.02f, 0.1f, 1.0f, 0.3f};
   for (int j = 0; j < 64; ++j) {
-    for (int i = 0; i < 4; ++i) net.w1.push_back(j == 0 ? 100.0f * u[i] : 0.3f * (2 * rng.UniformFloat() - 1));
+    for (int i = 0; i < 4; ++i)
+      net.w1.push_back(j == 0 ? 100.0f * u[i] : 0.3f * (2 * rng.UniformFloat() - 1));
     net.w1.push_back(j == 0 ? 1000.0f : 0.0f);
     net.b1.push_back(j == 0 ? -1000.0f : 0.1f * (2 * rng.UniformFloat() - 1));
     net.w2.push_back(j == 0 ? 1.0f : 0.01f * (2 * rng.UniformFloat() - 1));

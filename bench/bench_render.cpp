@@ -5,7 +5,8 @@
 //   BM_PlotFrameNoCapture  the same without the read-back.
 //   BM_ColdStartShot    the whole `qscope shot` process (start, context, font, shaders, one
 //                       1600x1000 gallery PNG, exit). Target <= 1.5 s.
-// Run: build-render/qscope_bench_render --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// Run: build-render/qscope_bench_render --benchmark_repetitions=5
+// --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 #include <imgui.h>
 #include <sys/resource.h>
@@ -68,7 +69,8 @@ ui::PlotSpec BenchSpec() {
 void DrawFull(const ui::PlotSpec& spec, ui::PlotState* state) {
   ImGui::SetNextWindowPos(ImVec2(0, 0));
   ImGui::SetNextWindowSize(ImGui::GetIO().DisplaySize);
-  ImGui::Begin("bench", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoScrollWithMouse);
+  ImGui::Begin("bench", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoScrollWithMouse);
   ui::DrawPlot("plot", spec, state);
   ImGui::End();
 }
@@ -87,7 +89,8 @@ void PlotFrame(benchmark::State& bench, bool capture, bool empty = false) {
   int k = 0;
   const double cpu0 = ProcessCpuSeconds();
   for (auto _ : bench) {
-    driver.input().Push(render::InputEvent::MouseMove(800 + 200 * std::sin(k * 0.1f), 500 + 100 * std::cos(k * 0.1f)));
+    driver.input().Push(render::InputEvent::MouseMove(800 + 200 * std::sin(k * 0.1f),
+                                                      500 + 100 * std::cos(k * 0.1f)));
     ++k;
     driver.Frame(draw);
     if (capture) {
@@ -96,8 +99,8 @@ void PlotFrame(benchmark::State& bench, bool capture, bool empty = false) {
       glFinish();  // llvmpipe renders on flush: wait for the pixels, skip the read-back
     }
   }
-  bench.counters["process_cpu_ms"] =
-      benchmark::Counter(1e3 * (ProcessCpuSeconds() - cpu0) / static_cast<double>(bench.iterations()));
+  bench.counters["process_cpu_ms"] = benchmark::Counter(1e3 * (ProcessCpuSeconds() - cpu0) /
+                                                        static_cast<double>(bench.iterations()));
   bench.SetLabel("1600x1000, 3 x 10,000 points");
 }
 
@@ -111,9 +114,11 @@ void BM_ColdStartShot(benchmark::State& bench) {
   char dir_tmpl[] = "/tmp/qscope_bench_render_XXXXXX";
   const std::string dir = mkdtemp(dir_tmpl);
   const std::string scene = dir + "/scene.json";
-  std::ofstream(scene) << R"({"size": [1600, 1000], "panels": [{"type": "gallery", "rect": [0, 0, 1, 1],
+  std::ofstream(scene)
+      << R"({"size": [1600, 1000], "panels": [{"type": "gallery", "rect": [0, 0, 1, 1],
       "state": {"plot": "all", "points": 10000}}]})";
-  const std::string cmd = std::string(QSCOPE_BINARY) + " shot --scene " + scene + " --out " + dir + " > /dev/null";
+  const std::string cmd =
+      std::string(QSCOPE_BINARY) + " shot --scene " + scene + " --out " + dir + " > /dev/null";
   const double cpu0 = ChildrenCpuSeconds();
   for (auto _ : bench) {
     if (std::system(cmd.c_str()) != 0) {
@@ -121,8 +126,8 @@ void BM_ColdStartShot(benchmark::State& bench) {
       break;
     }
   }
-  bench.counters["process_cpu_ms"] =
-      benchmark::Counter(1e3 * (ChildrenCpuSeconds() - cpu0) / static_cast<double>(bench.iterations()));
+  bench.counters["process_cpu_ms"] = benchmark::Counter(1e3 * (ChildrenCpuSeconds() - cpu0) /
+                                                        static_cast<double>(bench.iterations()));
   std::remove((dir + "/scene.png").c_str());
   std::remove(scene.c_str());
   rmdir(dir.c_str());

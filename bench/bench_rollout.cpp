@@ -42,8 +42,9 @@ QNetWeights BalancingNet() {
 std::vector<CartPoleState> BalancedStarts(int n, uint64_t seed) {
   std::vector<CartPoleState> s(n);
   Rng rng(seed);
-  for (auto& st : s) st = {rng.Uniform(-0.05, 0.05), rng.Uniform(-0.05, 0.05),
-                           rng.Uniform(-0.05, 0.05), rng.Uniform(-0.05, 0.05)};
+  for (auto& st : s)
+    st = {rng.Uniform(-0.05, 0.05), rng.Uniform(-0.05, 0.05), rng.Uniform(-0.05, 0.05),
+          rng.Uniform(-0.05, 0.05)};
   return s;
 }
 
@@ -60,7 +61,10 @@ void BM_RawDynamics(benchmark::State& state) {
   const TrigMode trig = static_cast<TrigMode>(state.range(1));
   for (auto _ : state) {
     for (int i = 0; i < n; ++i) {
-      x[i] = starts[i].x; xd[i] = starts[i].x_dot; th[i] = starts[i].theta; thd[i] = starts[i].theta_dot;
+      x[i] = starts[i].x;
+      xd[i] = starts[i].x_dot;
+      th[i] = starts[i].theta;
+      thd[i] = starts[i].theta_dot;
     }
     const int chunks = 20;
     ParallelFor(chunks, threads, [&](int c) {
@@ -77,7 +81,11 @@ void BM_RawDynamics(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * int64_t{n} * steps);
 }
-BENCHMARK(BM_RawDynamics)->ArgsProduct({{1, 0}, {0, 1}})->ArgNames({"threads", "simd"})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RawDynamics)
+    ->ArgsProduct({{1, 0}, {0, 1}})
+    ->ArgNames({"threads", "simd"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // Rollouts under the greedy 5-64-1 net from reset-like starts (the balancing policy keeps
 // nearly every lane alive for the whole horizon).
@@ -99,7 +107,11 @@ void BM_RolloutGreedyNet(benchmark::State& state) {
   state.SetItemsProcessed(steps);
   state.counters["mean_steps"] = static_cast<double>(CountSteps(out)) / lanes.size();
 }
-BENCHMARK(BM_RolloutGreedyNet)->ArgsProduct({{1, 0}, {0, 1}})->ArgNames({"threads", "simd"})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RolloutGreedyNet)
+    ->ArgsProduct({{1, 0}, {0, 1}})
+    ->ArgNames({"threads", "simd"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // Times a theta slice of `points` start states, both first actions, K = 1000; the trig mode
 // is the benchmark's argument.
@@ -123,13 +135,23 @@ void RunSliceBenchmark(benchmark::State& state, const Policy& policy, int points
 void BM_SliceGreedyNet10k(benchmark::State& state) {
   RunSliceBenchmark(state, GreedyNetPolicy(BalancingNet()), 10000);
 }
-BENCHMARK(BM_SliceGreedyNet10k)->Arg(0)->Arg(1)->ArgName("simd")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SliceGreedyNet10k)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("simd")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // 200,000-point anti-angle theta slice (the numpy peer comparison, in-process part).
 void BM_SliceAntiAngle200k(benchmark::State& state) {
   RunSliceBenchmark(state, AntiAnglePolicy{}, 200000);
 }
-BENCHMARK(BM_SliceAntiAngle200k)->Arg(0)->Arg(1)->ArgName("simd")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SliceAntiAngle200k)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("simd")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The fast Q kernel alone: both actions for 4,096 observations.
 void BM_QKernel(benchmark::State& state) {

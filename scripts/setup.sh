@@ -7,6 +7,7 @@ cd "$(dirname "$0")/.."
 # Debian 12 packages, one per line with what needs them.
 PACKAGES=(
   build-essential cmake pkg-config git   # toolchain
+  clang-format                           # style check (scripts/check_format.sh)
   libeigen3-dev                          # core: nets
   libsleef-dev                           # core: optional SIMD sin/cos rollout path
   libcli11-dev                           # cli: command line
@@ -60,6 +61,8 @@ if [ -f package.json ] && command -v npm >/dev/null; then
 fi
 
 [ "${1:-}" = "--no-build" ] && exit 0
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+# QSCOPE_CMAKE_ARGS: extra configure flags, e.g. -DQSCOPE_WERROR=ON (CI)
+# shellcheck disable=SC2086
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${QSCOPE_CMAKE_ARGS:-}
 cmake --build build -j"$(nproc)"
 echo "setup: built build/qscope"

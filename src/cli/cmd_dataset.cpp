@@ -29,14 +29,17 @@ void RunDataset(const DatasetArgs& a) {
   SaveDataset(a.out, d);
   int terminated = 0;
   for (uint8_t t : d.terminated) terminated += t;
-  std::printf("wrote %s: %zu transitions in %d episodes (%d terminated), seed %llu\n", a.out.c_str(),
-              d.size(), d.episode.back() + 1, terminated, static_cast<unsigned long long>(a.seed));
+  std::printf("wrote %s: %zu transitions in %d episodes (%d terminated), seed %llu\n",
+              a.out.c_str(), d.size(), d.episode.back() + 1, terminated,
+              static_cast<unsigned long long>(a.seed));
 }
 
 const CommandRegistrar kRegistrar("dataset", [](CLI::App& app) {
   auto args = std::make_shared<DatasetArgs>();
-  CLI::App* cmd = app.add_subcommand("dataset", "Collect random-policy CartPole transitions into a directory of .npy files");
-  cmd->add_option("--seed", args->seed, "Seed of the random policy and resets")->capture_default_str();
+  CLI::App* cmd = app.add_subcommand(
+      "dataset", "Collect random-policy CartPole transitions into a directory of .npy files");
+  cmd->add_option("--seed", args->seed, "Seed of the random policy and resets")
+      ->capture_default_str();
   cmd->add_option("--size", args->size, "Number of transitions")->capture_default_str();
   cmd->add_option("--out", args->out, "Output directory")->required();
   cmd->callback([args] { RunDataset(*args); });

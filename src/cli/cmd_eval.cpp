@@ -22,8 +22,10 @@ struct EvalArgs {
 
 void RunEval(const EvalArgs& a) {
   auto policy = BuildPolicy(a.policy);
-  if (a.episodes < 1) throw UsageError("--episodes", std::to_string(a.episodes), "must be at least 1");
-  if (a.max_steps < 1) throw UsageError("--max-steps", std::to_string(a.max_steps), "must be at least 1");
+  if (a.episodes < 1)
+    throw UsageError("--episodes", std::to_string(a.episodes), "must be at least 1");
+  if (a.max_steps < 1)
+    throw UsageError("--max-steps", std::to_string(a.max_steps), "must be at least 1");
   if (a.threads < 0) throw UsageError("--threads", std::to_string(a.threads), "must be >= 0");
   EvaluationOptions opt;
   opt.num_episodes = a.episodes;
@@ -36,14 +38,15 @@ void RunEval(const EvalArgs& a) {
   EvaluationSummary s;
   const auto t0 = std::chrono::steady_clock::now();
   RunWithProgress("eval", a.episodes, done, [&] { s = EvaluatePolicy(*policy, opt); });
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (a.json) {
-    nlohmann::json j = {{"policy", policy->Describe()},     {"episodes", s.num_episodes},
-                        {"max_steps", s.max_steps},          {"seed", a.seed},
-                        {"mean_return", s.mean_return},      {"std_return", s.std_return},
-                        {"min_return", s.min_return},        {"max_return", s.max_return},
-                        {"mean_length", s.mean_length},      {"fraction_full", s.fraction_full},
-                        {"successful", s.successful},        {"seconds", seconds}};
+    nlohmann::json j = {{"policy", policy->Describe()}, {"episodes", s.num_episodes},
+                        {"max_steps", s.max_steps},     {"seed", a.seed},
+                        {"mean_return", s.mean_return}, {"std_return", s.std_return},
+                        {"min_return", s.min_return},   {"max_return", s.max_return},
+                        {"mean_length", s.mean_length}, {"fraction_full", s.fraction_full},
+                        {"successful", s.successful},   {"seconds", seconds}};
     std::printf("%s\n", j.dump(2).c_str());
     return;
   }
@@ -60,13 +63,20 @@ void RunEval(const EvalArgs& a) {
 
 const CommandRegistrar kRegistrar("eval", [](CLI::App& app) {
   auto args = std::make_shared<EvalArgs>();
-  CLI::App* cmd = app.add_subcommand("eval", "Evaluate a policy: episodes from the reset distribution, up to --max-steps each");
+  CLI::App* cmd = app.add_subcommand(
+      "eval", "Evaluate a policy: episodes from the reset distribution, up to --max-steps each");
   AddPolicyOptions(*cmd, args->policy);
-  cmd->add_option("--episodes", args->episodes, "Number of episodes (start states)")->capture_default_str();
-  cmd->add_option("--max-steps", args->max_steps, "Steps per episode at most")->capture_default_str();
+  cmd->add_option("--episodes", args->episodes, "Number of episodes (start states)")
+      ->capture_default_str();
+  cmd->add_option("--max-steps", args->max_steps, "Steps per episode at most")
+      ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the start states")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->capture_default_str();
-  cmd->add_option("--trig", args->trig, "sin/cos: exact (libm, bit-exact with Gymnasium) or simd (SLEEF, faster, <= 1 ulp)")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
+      ->capture_default_str();
+  cmd->add_option(
+         "--trig", args->trig,
+         "sin/cos: exact (libm, bit-exact with Gymnasium) or simd (SLEEF, faster, <= 1 ulp)")
+      ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print the summary as JSON");
   cmd->callback([args] { RunEval(*args); });
 });

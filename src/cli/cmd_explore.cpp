@@ -40,7 +40,7 @@ void RunExplore(const ExploreArgs& a) {
     throw UsageError("--run", a.run, "not a run directory (no run.json)");
   }
   const auto t0 = std::chrono::steady_clock::now();
-  render::FrameDriver driver({.width = w, .height = h});
+  render::FrameDriver driver(w, h);
   ui::ExplorerApp app({.run_dir = a.run, .num_threads = a.threads});
   if (!a.scene.empty()) {
     try {
@@ -56,14 +56,17 @@ void RunExplore(const ExploreArgs& a) {
   const auto deadline = t0 + std::chrono::duration<double>(a.timeout);
   int rounds = 0;
   while (rounds < 50) {
-    app.WaitIdle(std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count());
+    app.WaitIdle(
+        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count());
     driver.Frame(draw);
     driver.Frame(draw);
     ++rounds;
     if (!app.HasBackgroundWork() || std::chrono::steady_clock::now() > deadline) break;
   }
   if (app.HasBackgroundWork() && !app.state().player_playing) {
-    std::fprintf(stderr, "qscope explore: still computing after %.0f s; the image shows partial results\n", a.timeout);
+    std::fprintf(stderr,
+                 "qscope explore: still computing after %.0f s; the image shows partial results\n",
+                 a.timeout);
   }
   MakeDirectories(a.out);
   const std::string png = a.out + "/" + a.name + ".png";
@@ -78,8 +81,9 @@ void RunExplore(const ExploreArgs& a) {
 
 const CommandRegistrar kRegistrar("explore", [](CLI::App& app) {
   auto args = std::make_shared<ExploreArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "explore", "The explorer, headless: render a run's view (or a scene) to PNG; interactive use: qscope serve");
+  CLI::App* cmd = app.add_subcommand("explore",
+                                     "The explorer, headless: render a run's view (or a scene) to "
+                                     "PNG; interactive use: qscope serve");
   cmd->add_option("--run", args->run, "Run directory (default: the bundled assets/default_run)");
   cmd->add_option("--scene", args->scene, "Scene file to show (JSON, as saved by the explorer)");
   cmd->add_option("--out", args->out, "Output directory (created)")->capture_default_str();
@@ -87,8 +91,10 @@ const CommandRegistrar kRegistrar("explore", [](CLI::App& app) {
   cmd->add_option("--size", args->size, "Image size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--iteration", args->iteration, "Pick this iteration (after the scene)");
   cmd->add_option("--save-scene", args->save_scene, "Also write the shown view as a scene file");
-  cmd->add_option("--timeout", args->timeout, "Seconds to wait for background results")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Rollout threads (0 = all cores)")->capture_default_str();
+  cmd->add_option("--timeout", args->timeout, "Seconds to wait for background results")
+      ->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Rollout threads (0 = all cores)")
+      ->capture_default_str();
   cmd->callback([args] { RunExplore(*args); });
 });
 

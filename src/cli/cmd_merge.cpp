@@ -22,14 +22,16 @@ struct MergeArgs {
   std::vector<std::string> parts;
 };
 
-// Copies a directory tree to `dst` through a temporary name, so `dst` appears complete or not at all.
+// Copies a directory tree to `dst` through a temporary name, so `dst` appears complete or not at
+// all.
 void CopyTreeAtomic(const fs::path& src, const fs::path& dst) {
   const fs::path tmp = dst.string() + ".merge-tmp";
   std::error_code ec;
   fs::remove_all(tmp, ec);
   fs::create_directories(dst.parent_path(), ec);
   fs::copy(src, tmp, fs::copy_options::recursive, ec);
-  if (ec) throw StoreError(dst.string() + ": cannot copy from " + src.string() + ": " + ec.message());
+  if (ec)
+    throw StoreError(dst.string() + ": cannot copy from " + src.string() + ": " + ec.message());
   fs::rename(tmp, dst, ec);
   if (ec) throw StoreError(dst.string() + ": cannot move copy into place: " + ec.message());
 }
@@ -42,7 +44,8 @@ void RequireSameTree(const fs::path& a, const fs::path& b) {
     if (it.path().filename().string().find(".tmp.") != std::string::npos) continue;
     const fs::path rel = fs::relative(it.path(), a);
     const fs::path other = b / rel;
-    if (!fs::exists(other)) throw StoreError(other.string() + ": missing, but present in " + it.path().string());
+    if (!fs::exists(other))
+      throw StoreError(other.string() + ": missing, but present in " + it.path().string());
     std::string x = ReadFile(it.path().string()), y = ReadFile(other.string());
     if (it.path().extension() == ".json") {
       try {
@@ -58,7 +61,9 @@ void RequireSameTree(const fs::path& a, const fs::path& b) {
       } catch (const nlohmann::json::exception&) {
       }
     }
-    if (x != y) throw StoreError(other.string() + ": differs from " + it.path().string() + " (parts disagree)");
+    if (x != y)
+      throw StoreError(other.string() + ": differs from " + it.path().string() +
+                       " (parts disagree)");
   }
 }
 
@@ -90,7 +95,8 @@ void MergeRuns(const MergeArgs& a) {
       fs::copy(it.path(), tmp / name, fs::copy_options::recursive, ec);
       if (ec) throw StoreError((tmp / name).string() + ": cannot copy: " + ec.message());
     }
-    fs::copy(fs::path(a.parts[0]) / "run.json", tmp / "run.json", ec);  // last: marks the run complete
+    fs::copy(fs::path(a.parts[0]) / "run.json", tmp / "run.json",
+             ec);  // last: marks the run complete
     if (ec) throw StoreError((tmp / "run.json").string() + ": cannot copy: " + ec.message());
     if (fs::exists(a.out) && fs::is_empty(a.out)) fs::remove(a.out, ec);
     fs::rename(tmp, a.out, ec);
@@ -101,7 +107,8 @@ void MergeRuns(const MergeArgs& a) {
   for (const auto& p : a.parts) {
     const RunDirectory part(p);
     const std::string diff = FirstDifferentSetting(out.config(), part.config());
-    if (!diff.empty()) throw StoreError(p + "/run.json: \"" + diff + "\" differs from " + a.out + "/run.json");
+    if (!diff.empty())
+      throw StoreError(p + "/run.json: \"" + diff + "\" differs from " + a.out + "/run.json");
     for (const auto& r : part.ListRetrains()) {
       const std::string src = part.RetrainDir(r.iteration, r.seed_index);
       const std::string dst = out.RetrainDir(r.iteration, r.seed_index);
@@ -114,15 +121,16 @@ void MergeRuns(const MergeArgs& a) {
     }
   }
   out.WriteRetrainCsv();
-  std::printf("%s: merged %zu parts, %d retrain results copied, %zu in total\n", a.out.c_str(), a.parts.size(),
-              copied, out.ListRetrains().size());
+  std::printf("%s: merged %zu parts, %d retrain results copied, %zu in total\n", a.out.c_str(),
+              a.parts.size(), copied, out.ListRetrains().size());
 }
 
 void MergeStudies(const MergeArgs& a) {
   MakeDirectories(a.out);
   int copied = 0;
   for (const auto& p : a.parts) {
-    if (!IsStudy(p)) throw UsageError("merge", p, "neither a run directory nor a study (seed_SSSS runs)");
+    if (!IsStudy(p))
+      throw UsageError("merge", p, "neither a run directory nor a study (seed_SSSS runs)");
     for (const auto& it : fs::directory_iterator(p)) {
       const std::string name = it.path().filename().string();
       if (!it.is_directory() || name.rfind("seed_", 0) != 0) continue;
@@ -138,8 +146,8 @@ void MergeStudies(const MergeArgs& a) {
     }
   }
   const int runs = WriteStudyCsv(a.out);
-  std::printf("%s: merged %zu parts, %d runs copied, %d runs in total (study.csv)\n", a.out.c_str(), a.parts.size(),
-              copied, runs);
+  std::printf("%s: merged %zu parts, %d runs copied, %d runs in total (study.csv)\n", a.out.c_str(),
+              a.parts.size(), copied, runs);
 }
 
 void RunMerge(const MergeArgs& a) {
@@ -153,7 +161,8 @@ void RunMerge(const MergeArgs& a) {
     } else if (IsStudy(p)) {
       studies = true;
     } else {
-      throw UsageError("merge", p, "neither a run directory (run.json) nor a study (seed_SSSS runs)");
+      throw UsageError("merge", p,
+                       "neither a run directory (run.json) nor a study (seed_SSSS runs)");
     }
   }
   if (runs && studies) throw UsageError("merge: parts mix run directories and studies");
@@ -166,7 +175,8 @@ void RunMerge(const MergeArgs& a) {
 
 const CommandRegistrar kRegistrar("merge", [](CLI::App& app) {
   auto a = std::make_shared<MergeArgs>();
-  CLI::App* cmd = app.add_subcommand("merge", "Join the parts of a sharded train --seeds or retrain job");
+  CLI::App* cmd =
+      app.add_subcommand("merge", "Join the parts of a sharded train --seeds or retrain job");
   cmd->add_option("--out", a->out, "Merged directory (created if needed)");
   cmd->add_option("parts", a->parts, "Part directories");
   cmd->callback([a] { RunMerge(*a); });

@@ -62,11 +62,16 @@ void RunReproduce(const ReproduceArgs& a) {
 
 const CommandRegistrar kRegistrar("reproduce", [](CLI::App& app) {
   auto a = std::make_shared<ReproduceArgs>();
-  CLI::App* cmd = app.add_subcommand("reproduce", "Run everything the paper's figures need, then write the figures and results.md (resumable)");
-  cmd->add_option("--profile", a->profile, "quick (minutes) or paper (the paper's sizes)")->capture_default_str();
-  cmd->add_option("--out", a->out, "Output directory (runs/, data/, figures/, results.md)")->required();
+  CLI::App* cmd = app.add_subcommand(
+      "reproduce",
+      "Run everything the paper's figures need, then write the figures and results.md (resumable)");
+  cmd->add_option("--profile", a->profile, "quick (minutes) or paper (the paper's sizes)")
+      ->capture_default_str();
+  cmd->add_option("--out", a->out, "Output directory (runs/, data/, figures/, results.md)")
+      ->required();
   cmd->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->capture_default_str();
-  cmd->add_flag("--figures-only", a->figures_only, "Only redraw figures and results.md from what --out holds");
+  cmd->add_flag("--figures-only", a->figures_only,
+                "Only redraw figures and results.md from what --out holds");
   cmd->callback([a] { RunReproduce(*a); });
 });
 

@@ -32,7 +32,8 @@ void RunRetrain(const RetrainArgs& a) {
   int shard_k, shard_n;
   ParseShard("--shard", a.shard, &shard_k, &shard_n);
   const std::vector<int> iterations = ParseIndexList("--iterations", a.iterations);
-  if (!RunDirectory::Exists(a.run)) throw UsageError("--run", a.run, "no run.json (not a run directory)");
+  if (!RunDirectory::Exists(a.run))
+    throw UsageError("--run", a.run, "no run.json (not a run directory)");
   const RunDirectory run(a.run);
   const int complete = run.CountCompleteIterations();
   for (int i : iterations) {
@@ -57,7 +58,8 @@ void RunRetrain(const RetrainArgs& a) {
     if (!run.HasRetrain(iterations[t / a.seeds], t % a.seeds)) todo.push_back(t);
   }
   if (!a.quiet && todo.size() < mine.size()) {
-    std::fprintf(stderr, "retrain: %zu of %zu tasks already done, skipping them\n", mine.size() - todo.size(), mine.size());
+    std::fprintf(stderr, "retrain: %zu of %zu tasks already done, skipping them\n",
+                 mine.size() - todo.size(), mine.size());
   }
   const auto start = std::chrono::steady_clock::now();
   int cached_iteration = -1;
@@ -70,8 +72,8 @@ void RunRetrain(const RetrainArgs& a) {
       cached_iteration = i;
     }
     const auto t0 = std::chrono::steady_clock::now();
-    FitAndEvalResult fe = FitAndEvaluate(run.config(), inputs, targets, RetrainFitSeed(run.config().seed, i, j),
-                                         nullptr, a.threads);
+    FitAndEvalResult fe = FitAndEvaluate(
+        run.config(), inputs, targets, RetrainFitSeed(run.config().seed, i, j), nullptr, a.threads);
     RetrainRecord r;
     r.iteration = i;
     r.seed_index = j;
@@ -81,23 +83,30 @@ void RunRetrain(const RetrainArgs& a) {
     run.WriteRetrain(r);
     ++ran;
     if (!a.quiet) {
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::fprintf(stderr, "retrain %d/%zu: iteration %d seed %d  fit %d epochs%s (val %.3g)  eval mean %.1f, %.1f%% full%s  | %s left\n",
-                   ran, todo.size(), i, j, r.fit.epochs, r.fit.hit_cap ? " (HIT CAP)" : "", r.fit.best_val,
-                   r.eval.mean_return, 100 * r.eval.fraction_full, r.eval.successful ? " SUCCESS" : "",
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::fprintf(stderr,
+                   "retrain %d/%zu: iteration %d seed %d  fit %d epochs%s (val %.3g)  eval mean "
+                   "%.1f, %.1f%% full%s  | %s left\n",
+                   ran, todo.size(), i, j, r.fit.epochs, r.fit.hit_cap ? " (HIT CAP)" : "",
+                   r.fit.best_val, r.eval.mean_return, 100 * r.eval.fraction_full,
+                   r.eval.successful ? " SUCCESS" : "",
                    FormatDuration(elapsed / ran * (todo.size() - ran)).c_str());
     }
   }
   run.WriteRetrainCsv();
-  std::printf("%s: %d retrains run, %zu in this part, retrain.csv rewritten\n", a.run.c_str(), ran, mine.size());
+  std::printf("%s: %d retrains run, %zu in this part, retrain.csv rewritten\n", a.run.c_str(), ran,
+              mine.size());
 }
 
 const CommandRegistrar kRegistrar("retrain", [](CLI::App& app) {
   auto a = std::make_shared<RetrainArgs>();
-  CLI::App* cmd = app.add_subcommand("retrain", "Refit saved iterations on their targets with fresh seeds and evaluate each");
+  CLI::App* cmd = app.add_subcommand(
+      "retrain", "Refit saved iterations on their targets with fresh seeds and evaluate each");
   cmd->add_option("--run", a->run, "Run directory");
   cmd->add_option("--iterations", a->iterations, "Iterations to refit, e.g. 1-20 or 3,18,19");
-  cmd->add_option("--seeds", a->seeds, "Fresh seeds per iteration (seed indices 0 .. N-1)")->capture_default_str();
+  cmd->add_option("--seeds", a->seeds, "Fresh seeds per iteration (seed indices 0 .. N-1)")
+      ->capture_default_str();
   cmd->add_option("--shard", a->shard, "Run only the K-th of N parts (K/N)");
   cmd->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->capture_default_str();
   cmd->add_flag("--quiet", a->quiet, "No progress lines");

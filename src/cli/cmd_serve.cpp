@@ -34,7 +34,8 @@ void RunServe(ServeArgs& a) {
     throw UsageError(e.flag(), e.value(), e.why());
   }
   if (a.demo && !a.run.empty()) throw UsageError("--run", a.run, "cannot be combined with --demo");
-  if (!a.run.empty() && !std::filesystem::is_directory(a.run)) throw UsageError("--run", a.run, "not a directory");
+  if (!a.run.empty() && !std::filesystem::is_directory(a.run))
+    throw UsageError("--run", a.run, "not a directory");
 
   // the demo, or the explorer (created on the render thread: it needs the frame driver's fonts)
   serve::DemoState demo_state;
@@ -58,7 +59,8 @@ void RunServe(ServeArgs& a) {
 #else
   if (!a.demo) {
     if (!a.run.empty()) {
-      throw UsageError("--run", a.run, "this build has no explorer (src/ui/explorer_app.cpp); use --demo");
+      throw UsageError("--run", a.run,
+                       "this build has no explorer (src/ui/explorer_app.cpp); use --demo");
     }
     a.demo = true;
     what = "demo scene (this build has no explorer yet)";
@@ -91,9 +93,10 @@ void RunServe(ServeArgs& a) {
     received = sig;
     display->Stop();
   });
-  std::printf("qscope serve: %s at %dx%d; VNC (and WebSocket) on %s%s\n", what.c_str(), o.width, o.height,
-              display->VncAddress().c_str(),
-              o.password_file.empty() && o.view_only_password_file.empty() ? ", no password" : ", password required");
+  std::printf("qscope serve: %s at %dx%d; VNC (and WebSocket) on %s%s\n", what.c_str(), o.width,
+              o.height, display->VncAddress().c_str(),
+              o.password_file.empty() && o.view_only_password_file.empty() ? ", no password"
+                                                                           : ", password required");
   if (display->web_port() >= 0) std::printf("qscope serve: open %s\n", display->Url().c_str());
   std::printf("qscope serve: Ctrl-C stops\n");
   std::fflush(stdout);
@@ -109,29 +112,39 @@ void RunServe(ServeArgs& a) {
   const serve::RemoteDisplayStats s = display->stats();
   display.reset();
   std::printf("qscope serve: stopped%s after %ld frames, %ld connections\n",
-              received == SIGINT ? " (SIGINT)" : received == SIGTERM ? " (SIGTERM)" : "", s.frames_rendered,
-              s.clients_accepted);
+              received == SIGINT    ? " (SIGINT)"
+              : received == SIGTERM ? " (SIGTERM)"
+                                    : "",
+              s.frames_rendered, s.clients_accepted);
   std::fflush(stdout);
 }
 
 const CommandRegistrar kRegistrar("serve", [](CLI::App& app) {
   auto args = std::make_shared<ServeArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "serve", "Serve the explorer to VNC viewers and browsers (noVNC); loopback only unless told otherwise");
+  CLI::App* cmd = app.add_subcommand("serve",
+                                     "Serve the explorer to VNC viewers and browsers (noVNC); "
+                                     "loopback only unless told otherwise");
   serve::ServeOptions& o = args->options;
   cmd->add_option("--run", args->run, "Run directory to explore (default: the bundled run)");
-  cmd->add_option("--listen", o.listen, "Address to listen on (numeric IPv4/IPv6 or localhost)")->capture_default_str();
-  cmd->add_option("--port", o.port, "VNC port (RFB and WebSocket); 0 = any free port")->capture_default_str();
+  cmd->add_option("--listen", o.listen, "Address to listen on (numeric IPv4/IPv6 or localhost)")
+      ->capture_default_str();
+  cmd->add_option("--port", o.port, "VNC port (RFB and WebSocket); 0 = any free port")
+      ->capture_default_str();
   cmd->add_option("--web-port", o.web_port, "Port of the noVNC web client; 0 = any free, -1 = none")
       ->capture_default_str();
-  cmd->add_option("--password-file", o.password_file, "File whose first line is the full-control password");
+  cmd->add_option("--password-file", o.password_file,
+                  "File whose first line is the full-control password");
   cmd->add_option("--view-only-password-file", o.view_only_password_file,
                   "File whose first line is the view-only password");
-  cmd->add_option("--size", args->size, "Initial framebuffer size WxH (browsers resize it remotely)")
+  cmd->add_option("--size", args->size,
+                  "Initial framebuffer size WxH (browsers resize it remotely)")
       ->capture_default_str();
-  cmd->add_flag("--insecure", o.insecure, "Allow a non-loopback --listen without any password (warns)");
-  cmd->add_flag("--demo", args->demo, "Serve the demo scene (button, slider) instead of the explorer");
-  cmd->add_option("--max-fps", o.max_fps, "Frame rate cap while animating or computing")->capture_default_str();
+  cmd->add_flag("--insecure", o.insecure,
+                "Allow a non-loopback --listen without any password (warns)");
+  cmd->add_flag("--demo", args->demo,
+                "Serve the demo scene (button, slider) instead of the explorer");
+  cmd->add_option("--max-fps", o.max_fps, "Frame rate cap while animating or computing")
+      ->capture_default_str();
   cmd->add_flag("--verbose", o.verbose, "Print LibVNCServer's log");
   cmd->callback([args] { RunServe(*args); });
 });

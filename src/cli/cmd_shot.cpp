@@ -45,11 +45,13 @@ void RunShot(const ShotArgs& a) {
 
 const CommandRegistrar kRegistrar("shot", [](CLI::App& app) {
   auto args = std::make_shared<ShotArgs>();
-  CLI::App* cmd = app.add_subcommand("shot", "Render the shots of a scene file to PNG (off-screen, OSMesa)");
+  CLI::App* cmd =
+      app.add_subcommand("shot", "Render the shots of a scene file to PNG (off-screen, OSMesa)");
   cmd->add_option("--scene", args->scene, "Scene file (JSON)")->required();
   cmd->add_option("--out", args->out, "Output directory (created)")->capture_default_str();
   cmd->add_option("--size", args->size, "Image size WIDTHxHEIGHT (default: the scene's size)");
-  cmd->add_option("--settle-frames", args->settle_frames, "Frames rendered before each capture")->capture_default_str();
+  cmd->add_option("--settle-frames", args->settle_frames, "Frames rendered before each capture")
+      ->capture_default_str();
   cmd->callback([args] { RunShot(*args); });
 });
 

@@ -36,12 +36,14 @@ void RunSlice(const SliceArgs& a) {
   if (assigned[static_cast<int>(spec.sweep)]) {
     throw UsageError("--fix", a.fix, a.sweep + " is the swept variable and cannot be fixed");
   }
-  if (a.points < 2) throw UsageError("--points", std::to_string(a.points), "need at least 2 points");
+  if (a.points < 2)
+    throw UsageError("--points", std::to_string(a.points), "need at least 2 points");
   DefaultSweepRange(spec.sweep, &spec.lo, &spec.hi);
   if (!a.range.empty()) ParseRange("--range", a.range, &spec.lo, &spec.hi);
   spec.points = a.points;
   if (a.horizon <= 0) throw UsageError("--horizon", std::to_string(a.horizon), "must be positive");
-  if (!(a.gamma > 0 && a.gamma <= 1)) throw UsageError("--gamma", FormatDouble(a.gamma), "must be in (0, 1]");
+  if (!(a.gamma > 0 && a.gamma <= 1))
+    throw UsageError("--gamma", FormatDouble(a.gamma), "must be in (0, 1]");
   if (a.samples < 1) throw UsageError("--samples", std::to_string(a.samples), "must be at least 1");
   if (a.threads < 0) throw UsageError("--threads", std::to_string(a.threads), "must be >= 0");
   if (a.out.empty()) throw UsageError("--out is required");
@@ -62,7 +64,8 @@ void RunSlice(const SliceArgs& a) {
   QValues q;
   RunWithProgress("slice", lanes, done, [&] { q = ComputeQValues(*policy, starts, opt); });
 
-  std::string csv = a.sweep + ",q_left,q_right" + (stochastic ? ",q_left_sem,q_right_sem" : "") + "\n";
+  std::string csv =
+      a.sweep + ",q_left,q_right" + (stochastic ? ",q_left_sem,q_right_sem" : "") + "\n";
   csv.reserve(csv.size() + starts.size() * (stochastic ? 100 : 60));
   char line[5 * 33];
   for (size_t i = 0; i < starts.size(); ++i) {
@@ -89,18 +92,30 @@ void RunSlice(const SliceArgs& a) {
 
 const CommandRegistrar kRegistrar("slice", [](CLI::App& app) {
   auto args = std::make_shared<SliceArgs>();
-  CLI::App* cmd = app.add_subcommand("slice", "True Q-values of a policy along one state variable, as CSV");
+  CLI::App* cmd =
+      app.add_subcommand("slice", "True Q-values of a policy along one state variable, as CSV");
   AddPolicyOptions(*cmd, args->policy);
-  cmd->add_option("--sweep", args->sweep, "State variable to sweep: x, x_dot, theta, theta_dot")->capture_default_str();
-  cmd->add_option("--points", args->points, "Number of points (numpy.linspace over the range)")->capture_default_str();
-  cmd->add_option("--fix", args->fix, "Values of the held variables, e.g. x=0,x_dot=0,theta_dot=0")->capture_default_str();
-  cmd->add_option("--range", args->range, "Sweep range LO:HI (default: +-threshold for x and theta, +-3 / +-3.5 for the velocities)");
+  cmd->add_option("--sweep", args->sweep, "State variable to sweep: x, x_dot, theta, theta_dot")
+      ->capture_default_str();
+  cmd->add_option("--points", args->points, "Number of points (numpy.linspace over the range)")
+      ->capture_default_str();
+  cmd->add_option("--fix", args->fix, "Values of the held variables, e.g. x=0,x_dot=0,theta_dot=0")
+      ->capture_default_str();
+  cmd->add_option(
+      "--range", args->range,
+      "Sweep range LO:HI (default: +-threshold for x and theta, +-3 / +-3.5 for the velocities)");
   cmd->add_option("--horizon", args->horizon, "Rollout horizon K")->capture_default_str();
   cmd->add_option("--gamma", args->gamma, "Discount factor in (0, 1]")->capture_default_str();
-  cmd->add_option("--samples", args->samples, "Rollouts per point and action for epsilon-greedy policies")->capture_default_str();
+  cmd->add_option("--samples", args->samples,
+                  "Rollouts per point and action for epsilon-greedy policies")
+      ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the epsilon-greedy draws")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->capture_default_str();
-  cmd->add_option("--trig", args->trig, "sin/cos: exact (libm, bit-exact with Gymnasium) or simd (SLEEF, faster, <= 1 ulp)")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
+      ->capture_default_str();
+  cmd->add_option(
+         "--trig", args->trig,
+         "sin/cos: exact (libm, bit-exact with Gymnasium) or simd (SLEEF, faster, <= 1 ulp)")
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "Output CSV file")->required();
   cmd->callback([args] { RunSlice(*args); });
 });

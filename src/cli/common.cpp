@@ -25,13 +25,17 @@ bool ParseFiniteDouble(const std::string& text, double* out) {
 }  // namespace
 
 void AddPolicyOptions(CLI::App& cmd, PolicyArgs& args) {
-  cmd.add_option("--policy", args.name, "Policy: left (always push left) or anti-angle (push 1 iff theta > 0)")
+  cmd.add_option("--policy", args.name,
+                 "Policy: left (always push left) or anti-angle (push 1 iff theta > 0)")
       ->capture_default_str()
       ->each([&args](const std::string&) { args.name_given = true; });
-  cmd.add_option("--run", args.run, "Use the greedy policy of a trained net from this run directory");
+  cmd.add_option("--run", args.run,
+                 "Use the greedy policy of a trained net from this run directory");
   cmd.add_option("--iteration", args.iteration, "With --run: the iteration whose net to use");
-  cmd.add_option("--retrain-seed", args.retrain_seed, "With --run: use this retrained net of the iteration instead");
-  cmd.add_option("--epsilon", args.epsilon, "Make the policy epsilon-greedy with this epsilon in [0, 1]")
+  cmd.add_option("--retrain-seed", args.retrain_seed,
+                 "With --run: use this retrained net of the iteration instead");
+  cmd.add_option("--epsilon", args.epsilon,
+                 "Make the policy epsilon-greedy with this epsilon in [0, 1]")
       ->capture_default_str();
 }
 
@@ -39,19 +43,25 @@ std::shared_ptr<const Policy> BuildPolicy(const PolicyArgs& args) {
   std::shared_ptr<const Policy> base;
   if (!args.run.empty()) {
     if (args.name_given) throw UsageError("--policy", args.name, "cannot be combined with --run");
-    if (args.iteration < 0) throw UsageError("--iteration", std::to_string(args.iteration), "is required with --run (>= 0)");
-    if (!RunDirectory::Exists(args.run)) throw UsageError("--run", args.run, "no run.json (not a run directory)");
+    if (args.iteration < 0)
+      throw UsageError("--iteration", std::to_string(args.iteration),
+                       "is required with --run (>= 0)");
+    if (!RunDirectory::Exists(args.run))
+      throw UsageError("--run", args.run, "no run.json (not a run directory)");
     const RunDirectory run(args.run);
     if (args.iteration >= run.config().iterations ||
         !PathExists(run.IterationDir(args.iteration) + "/iteration.json")) {
-      throw UsageError("--iteration", std::to_string(args.iteration), "is not a complete iteration of " + args.run);
+      throw UsageError("--iteration", std::to_string(args.iteration),
+                       "is not a complete iteration of " + args.run);
     }
     if (args.retrain_seed >= 0) {
       if (!run.HasRetrain(args.iteration, args.retrain_seed)) {
-        throw UsageError("--retrain-seed", std::to_string(args.retrain_seed),
-                         "no such retrained net in " + run.RetrainDir(args.iteration, args.retrain_seed));
+        throw UsageError(
+            "--retrain-seed", std::to_string(args.retrain_seed),
+            "no such retrained net in " + run.RetrainDir(args.iteration, args.retrain_seed));
       }
-      base = std::make_shared<GreedyNetPolicy>(run.ReadRetrain(args.iteration, args.retrain_seed).fit.net);
+      base = std::make_shared<GreedyNetPolicy>(
+          run.ReadRetrain(args.iteration, args.retrain_seed).fit.net);
     } else {
       base = std::make_shared<GreedyNetPolicy>(run.ReadIteration(args.iteration, false).fit.net);
     }
@@ -80,12 +90,14 @@ CartPoleState ParseStateAssignments(const std::string& flag, const std::string& 
   while (std::getline(ss, item, ',')) {
     const size_t eq = item.find('=');
     if (eq == std::string::npos) {
-      throw UsageError(flag, text, "expected NAME=VALUE items separated by commas, got '" + item + "'");
+      throw UsageError(flag, text,
+                       "expected NAME=VALUE items separated by commas, got '" + item + "'");
     }
     const std::string key = item.substr(0, eq);
     StateVariable v;
     if (!ParseStateVariable(key.c_str(), &v)) {
-      throw UsageError(flag, text, "unknown state variable '" + key + "' (x, x_dot, theta, theta_dot)");
+      throw UsageError(flag, text,
+                       "unknown state variable '" + key + "' (x, x_dot, theta, theta_dot)");
     }
     if (seen[static_cast<int>(v)]) throw UsageError(flag, text, "'" + key + "' given twice");
     double value;
@@ -123,7 +135,8 @@ void RequireWritableFile(const std::string& flag, const std::string& path) {
 
 TrigMode ParseTrigFlag(const std::string& text) {
   TrigMode mode;
-  if (!ParseTrigMode(text.c_str(), &mode)) throw UsageError("--trig", text, "expected exact or simd");
+  if (!ParseTrigMode(text.c_str(), &mode))
+    throw UsageError("--trig", text, "expected exact or simd");
   if (mode == TrigMode::kSimd && !HasSimdTrig()) {
     throw UsageError("--trig", text, "this build has no SIMD path (configure with libsleef-dev)");
   }
@@ -170,13 +183,14 @@ void RunWithProgress(const std::string& label, int64_t total, std::atomic<int64_
     const double frac = static_cast<double>(d) / total;
     const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0;
     std::fprintf(stderr, "\r%s: %lld/%lld (%.0f%%) %.1fs elapsed, %.1fs left%s", label.c_str(),
-                 static_cast<long long>(d), static_cast<long long>(total), 100 * frac, elapsed,
-                 eta, final_line ? "\n" : "   ");
+                 static_cast<long long>(d), static_cast<long long>(total), 100 * frac, elapsed, eta,
+                 final_line ? "\n" : "   ");
     std::fflush(stderr);
   };
   std::thread reporter([&] {
     std::unique_lock<std::mutex> lock(m);
-    while (!cv.wait_for(lock, std::chrono::milliseconds(500), [&] { return finished; })) print(false);
+    while (!cv.wait_for(lock, std::chrono::milliseconds(500), [&] { return finished; }))
+      print(false);
   });
   try {
     work();

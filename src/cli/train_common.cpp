@@ -32,9 +32,11 @@ std::vector<int> ParseIndexList(const std::string& flag, const std::string& text
     const size_t dash = item.find('-');
     long a, b;
     if (dash == std::string::npos) {
-      if (!ParseNonNegative(item, &a)) throw UsageError(flag, text, "'" + item + "' is not a non-negative integer");
+      if (!ParseNonNegative(item, &a))
+        throw UsageError(flag, text, "'" + item + "' is not a non-negative integer");
       b = a;
-    } else if (!ParseNonNegative(item.substr(0, dash), &a) || !ParseNonNegative(item.substr(dash + 1), &b)) {
+    } else if (!ParseNonNegative(item.substr(0, dash), &a) ||
+               !ParseNonNegative(item.substr(dash + 1), &b)) {
       throw UsageError(flag, text, "'" + item + "' is not a range A-B of non-negative integers");
     }
     if (b < a) throw UsageError(flag, text, "range '" + item + "' is inverted");

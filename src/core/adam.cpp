@@ -13,8 +13,8 @@ void Adam::Step(Eigen::VectorXf* params, const Eigen::VectorXf& grad) {
   ++t_;
   beta1_power_ *= options_.beta1;
   beta2_power_ *= options_.beta2;
-  const float lr_t = static_cast<float>(options_.learning_rate * std::sqrt(1 - beta2_power_) /
-                                        (1 - beta1_power_));
+  const float lr_t =
+      static_cast<float>(options_.learning_rate * std::sqrt(1 - beta2_power_) / (1 - beta1_power_));
   const float b1 = static_cast<float>(options_.beta1), b2 = static_cast<float>(options_.beta2);
   const float eps = static_cast<float>(options_.epsilon);
   float* p = params->data();

@@ -10,10 +10,14 @@ namespace qscope {
 
 const char* StateVariableName(StateVariable v) {
   switch (v) {
-    case StateVariable::kX: return "x";
-    case StateVariable::kXDot: return "x_dot";
-    case StateVariable::kTheta: return "theta";
-    case StateVariable::kThetaDot: return "theta_dot";
+    case StateVariable::kX:
+      return "x";
+    case StateVariable::kXDot:
+      return "x_dot";
+    case StateVariable::kTheta:
+      return "theta";
+    case StateVariable::kThetaDot:
+      return "theta_dot";
   }
   return "?";
 }
@@ -31,10 +35,14 @@ bool ParseStateVariable(const char* name, StateVariable* out) {
 
 double& StateComponent(CartPoleState& s, StateVariable v) {
   switch (v) {
-    case StateVariable::kX: return s.x;
-    case StateVariable::kXDot: return s.x_dot;
-    case StateVariable::kTheta: return s.theta;
-    case StateVariable::kThetaDot: break;
+    case StateVariable::kX:
+      return s.x;
+    case StateVariable::kXDot:
+      return s.x_dot;
+    case StateVariable::kTheta:
+      return s.theta;
+    case StateVariable::kThetaDot:
+      break;
   }
   return s.theta_dot;
 }

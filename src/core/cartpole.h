@@ -8,15 +8,15 @@
 
 namespace qscope {
 
-constexpr double kGravity = 9.8;          // m/s^2
-constexpr double kMassCart = 1.0;         // kg
-constexpr double kMassPole = 0.1;         // kg
+constexpr double kGravity = 9.8;   // m/s^2
+constexpr double kMassCart = 1.0;  // kg
+constexpr double kMassPole = 0.1;  // kg
 constexpr double kTotalMass = kMassPole + kMassCart;
-constexpr double kPoleHalfLength = 0.5;   // m, Gymnasium's "length" (half the pole)
+constexpr double kPoleHalfLength = 0.5;  // m, Gymnasium's "length" (half the pole)
 constexpr double kPoleMassLength = kMassPole * kPoleHalfLength;
-constexpr double kForceMag = 10.0;        // N
-constexpr double kTau = 0.02;             // seconds between steps
-constexpr double kXThreshold = 2.4;       // m, |x| beyond this terminates
+constexpr double kForceMag = 10.0;   // N
+constexpr double kTau = 0.02;        // seconds between steps
+constexpr double kXThreshold = 2.4;  // m, |x| beyond this terminates
 // Gymnasium computes 12 * 2 * math.pi / 360 left to right.
 constexpr double kThetaThreshold = 12 * 2 * 3.141592653589793 / 360;  // rad, ~0.2094
 constexpr double kResetHalfWidth = 0.05;  // reset draws each variable from U[-0.05, 0.05]
@@ -51,8 +51,7 @@ inline Observation ToObservation(const CartPoleState& s) {
 
 // Gymnasium's termination box: |x| > 2.4 or |theta| > 12 degrees (strict inequalities).
 inline bool IsTerminal(double x, double theta) {
-  return x < -kXThreshold || x > kXThreshold || theta < -kThetaThreshold ||
-         theta > kThetaThreshold;
+  return x < -kXThreshold || x > kXThreshold || theta < -kThetaThreshold || theta > kThetaThreshold;
 }
 inline bool IsTerminal(const CartPoleState& s) { return IsTerminal(s.x, s.theta); }
 // The same test without branches (1 = terminal), for vectorised loops.

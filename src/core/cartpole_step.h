@@ -5,7 +5,6 @@
 #include <math.h>
 
 #include <cmath>
-
 #include <cstdint>
 
 #include "core/cartpole.h"

@@ -57,7 +57,8 @@ EvaluationSummary EvaluatePolicy(const Policy& policy, const EvaluationOptions& 
   const double n = static_cast<double>(out.size());
   s.mean_return = sum / n;
   double var = 0;
-  for (const auto& o : out) var += (o.undiscounted_return - s.mean_return) * (o.undiscounted_return - s.mean_return);
+  for (const auto& o : out)
+    var += (o.undiscounted_return - s.mean_return) * (o.undiscounted_return - s.mean_return);
   s.std_return = std::sqrt(var / n);
   s.mean_length = sum_len / n;
   s.fraction_full = full / n;

@@ -8,16 +8,16 @@
 
 #include "core/cartpole.h"
 #include "core/policy.h"
-#include "core/trig.h"
 #include "core/rollout.h"
+#include "core/trig.h"
 
 namespace qscope {
 
 struct EvaluationOptions {
-  int num_episodes = 1000;  // start states drawn from the reset distribution
-  int max_steps = 5000;     // episode length cap; reaching it counts as balanced
-  uint64_t seed = 0;        // start state i comes from stream DeriveSeed(seed, {0, i})
-  int num_threads = 0;      // 0 = all hardware threads
+  int num_episodes = 1000;           // start states drawn from the reset distribution
+  int max_steps = 5000;              // episode length cap; reaching it counts as balanced
+  uint64_t seed = 0;                 // start state i comes from stream DeriveSeed(seed, {0, i})
+  int num_threads = 0;               // 0 = all hardware threads
   TrigMode trig = TrigMode::kExact;  // see RolloutOptions::trig
   const std::atomic<bool>* cancel = nullptr;
   std::atomic<int64_t>* lanes_done = nullptr;
@@ -26,13 +26,13 @@ struct EvaluationOptions {
 struct EvaluationSummary {
   int num_episodes = 0;
   int max_steps = 0;
-  double mean_return = 0;      // mean undiscounted return over episodes
-  double std_return = 0;       // population standard deviation over episodes
+  double mean_return = 0;  // mean undiscounted return over episodes
+  double std_return = 0;   // population standard deviation over episodes
   double min_return = 0;
   double max_return = 0;
-  double mean_length = 0;      // mean steps per episode
-  double fraction_full = 0;    // share of episodes that reach max_steps without terminating
-  bool successful = false;     // every episode reaches max_steps
+  double mean_length = 0;    // mean steps per episode
+  double fraction_full = 0;  // share of episodes that reach max_steps without terminating
+  bool successful = false;   // every episode reaches max_steps
 };
 
 // `n` start states from U[-0.05, 0.05]^4, state i from its own stream (see EvaluationOptions).

@@ -47,11 +47,16 @@ std::vector<int> CoarseGridIndices(const GridSpec& spec, int nx_coarse, int ny_c
 
 const char* GridQuantityName(GridQuantity q) {
   switch (q) {
-    case GridQuantity::kQMax: return "max_a Q";
-    case GridQuantity::kQLeft: return "Q(s, left)";
-    case GridQuantity::kQRight: return "Q(s, right)";
-    case GridQuantity::kGreedyAction: return "greedy action";
-    case GridQuantity::kEpisodeLength: return "episode length";
+    case GridQuantity::kQMax:
+      return "max_a Q";
+    case GridQuantity::kQLeft:
+      return "Q(s, left)";
+    case GridQuantity::kQRight:
+      return "Q(s, right)";
+    case GridQuantity::kGreedyAction:
+      return "greedy action";
+    case GridQuantity::kEpisodeLength:
+      return "episode length";
   }
   return "?";
 }
@@ -63,11 +68,21 @@ std::vector<float> GridValues(const QValues& q, GridQuantity quantity) {
     const uint8_t a = GreedyOf(q.q_left[i], q.q_right[i]);
     double value = 0;
     switch (quantity) {
-      case GridQuantity::kQMax: value = std::max(q.q_left[i], q.q_right[i]); break;
-      case GridQuantity::kQLeft: value = q.q_left[i]; break;
-      case GridQuantity::kQRight: value = q.q_right[i]; break;
-      case GridQuantity::kGreedyAction: value = a; break;
-      case GridQuantity::kEpisodeLength: value = a ? q.steps_right[i] : q.steps_left[i]; break;
+      case GridQuantity::kQMax:
+        value = std::max(q.q_left[i], q.q_right[i]);
+        break;
+      case GridQuantity::kQLeft:
+        value = q.q_left[i];
+        break;
+      case GridQuantity::kQRight:
+        value = q.q_right[i];
+        break;
+      case GridQuantity::kGreedyAction:
+        value = a;
+        break;
+      case GridQuantity::kEpisodeLength:
+        value = a ? q.steps_right[i] : q.steps_left[i];
+        break;
     }
     v[i] = static_cast<float>(value);
   }

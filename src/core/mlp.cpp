@@ -42,7 +42,8 @@ void Mlp::Forward(const Eigen::Ref<const Eigen::MatrixXf>& x, Eigen::VectorXf* o
 }
 
 QNetWeights Mlp::ToQNetWeights() const {
-  if (inputs_ != QNetWeights::kInputs) throw std::invalid_argument("ToQNetWeights: net has != 5 inputs");
+  if (inputs_ != QNetWeights::kInputs)
+    throw std::invalid_argument("ToQNetWeights: net has != 5 inputs");
   QNetWeights q;
   q.hidden = hidden_;
   q.w1.resize(static_cast<size_t>(hidden_) * 5);

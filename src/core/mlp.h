@@ -58,9 +58,9 @@ class Mlp {
 
 // Scratch buffers for MseLossAndGradient, reused across mini-batches so steps never allocate.
 struct MlpWorkspace {
-  Eigen::MatrixXf pre;     // hidden x n: w1 x + b1
-  Eigen::MatrixXf act;     // hidden x n: relu(pre), then reused for the hidden gradient
-  Eigen::RowVectorXf out;  // n
+  Eigen::MatrixXf pre;      // hidden x n: w1 x + b1
+  Eigen::MatrixXf act;      // hidden x n: relu(pre), then reused for the hidden gradient
+  Eigen::RowVectorXf out;   // n
   Eigen::RowVectorXf dout;  // n: d loss / d out
 };
 

@@ -21,11 +21,14 @@ inline void StandardiseTile(const TransitionModel& model, int m, const double* x
   const double* cols[4] = {x, x_dot, theta, theta_dot};
   for (int i = 0; i < 4; ++i) {
     for (int t = 0; t < kTile; ++t) {
-      u[i][t] = t < m ? static_cast<float>((cols[i][t] - model.input_mean[i]) / model.input_scale[i]) : 0.0f;
+      u[i][t] = t < m
+                    ? static_cast<float>((cols[i][t] - model.input_mean[i]) / model.input_scale[i])
+                    : 0.0f;
     }
   }
   for (int t = 0; t < kTile; ++t) {
-    u[4][t] = t < m ? static_cast<float>((action[t] - model.input_mean[4]) / model.input_scale[4]) : 0.0f;
+    u[4][t] =
+        t < m ? static_cast<float>((action[t] - model.input_mean[4]) / model.input_scale[4]) : 0.0f;
   }
 }
 
@@ -69,8 +72,19 @@ struct ModelBlock {
   std::vector<uint8_t> action;
   std::vector<Rng> rng;
   explicit ModelBlock(int n)
-      : x(n), x_dot(n), theta(n), theta_dot(n), discounted(n), undiscounted(n), ox(n), ox_dot(n),
-        otheta(n), otheta_dot(n), lane(n), action(n), rng(n) {}
+      : x(n),
+        x_dot(n),
+        theta(n),
+        theta_dot(n),
+        discounted(n),
+        undiscounted(n),
+        ox(n),
+        ox_dot(n),
+        otheta(n),
+        otheta_dot(n),
+        lane(n),
+        action(n),
+        rng(n) {}
 };
 
 void RunModelBlock(const TransitionModel& model, const Policy& policy,
@@ -119,7 +133,8 @@ void RunModelBlock(const TransitionModel& model, const Policy& policy,
       const double r = PaperReward(b.x[i], b.theta[i]);
       const double disc = b.discounted[i] + d * r;
       const double undisc = b.undiscounted[i] + r;
-      if (IsTerminal(b.x[i], b.theta[i]) || !std::isfinite(b.x[i] + b.x_dot[i] + b.theta[i] + b.theta_dot[i])) {
+      if (IsTerminal(b.x[i], b.theta[i]) ||
+          !std::isfinite(b.x[i] + b.x_dot[i] + b.theta[i] + b.theta_dot[i])) {
         RolloutOutcome& o = outcomes[b.lane[i]];
         o.discounted_return = disc;
         o.undiscounted_return = undisc;
@@ -196,12 +211,14 @@ TransitionModel FitTransitionModel(const TransitionDataset& d, const FitOptions&
   for (int k = 0; k < 4; ++k) MeanAndScale(delta[k], &model.delta_mean[k], &model.delta_scale[k]);
   Eigen::MatrixXf x(5, n);
   for (int r = 0; r < n; ++r) {
-    for (int i = 0; i < 5; ++i) x(i, r) = static_cast<float>((in[i][r] - model.input_mean[i]) / model.input_scale[i]);
+    for (int i = 0; i < 5; ++i)
+      x(i, r) = static_cast<float>((in[i][r] - model.input_mean[i]) / model.input_scale[i]);
   }
   if (fits) fits->clear();
   for (int k = 0; k < 4; ++k) {
     Eigen::RowVectorXf y(n);
-    for (int r = 0; r < n; ++r) y[r] = static_cast<float>((delta[k][r] - model.delta_mean[k]) / model.delta_scale[k]);
+    for (int r = 0; r < n; ++r)
+      y[r] = static_cast<float>((delta[k][r] - model.delta_mean[k]) / model.delta_scale[k]);
     FitOptions o = fit;
     o.seed = DeriveSeed(seed, {static_cast<uint64_t>(k)});
     FitResult result = FitMlp(x, y, o);
@@ -221,7 +238,8 @@ CartPoleState PredictNextState(const TransitionModel& model, const CartPoleState
 bool RunModelRollouts(const TransitionModel& model, const Policy& policy,
                       const std::vector<RolloutLane>& lanes, const RolloutOptions& options,
                       std::vector<RolloutOutcome>* outcomes) {
-  if (options.horizon <= 0) throw std::invalid_argument("RunModelRollouts: horizon must be positive");
+  if (options.horizon <= 0)
+    throw std::invalid_argument("RunModelRollouts: horizon must be positive");
   if (!(options.gamma > 0 && options.gamma <= 1)) {
     throw std::invalid_argument("RunModelRollouts: gamma must be in (0, 1]");
   }

@@ -10,9 +10,12 @@ namespace qscope {
 
 const char* AlgorithmName(Algorithm algorithm) {
   switch (algorithm) {
-    case Algorithm::kNfq: return "nfq";
-    case Algorithm::kBsf: return "bsf";
-    case Algorithm::kBsfRealDyn: return "bsf-real";
+    case Algorithm::kNfq:
+      return "nfq";
+    case Algorithm::kBsf:
+      return "bsf";
+    case Algorithm::kBsfRealDyn:
+      return "bsf-real";
   }
   return "?";
 }
@@ -97,7 +100,8 @@ uint64_t IterationFitSeed(uint64_t run_seed, int iteration) {
   return DeriveSeed(run_seed, {1, static_cast<uint64_t>(iteration)});
 }
 uint64_t RetrainFitSeed(uint64_t run_seed, int iteration, int seed_index) {
-  return DeriveSeed(run_seed, {2, static_cast<uint64_t>(iteration), static_cast<uint64_t>(seed_index)});
+  return DeriveSeed(run_seed,
+                    {2, static_cast<uint64_t>(iteration), static_cast<uint64_t>(seed_index)});
 }
 uint64_t ModelFitSeed(uint64_t run_seed) { return DeriveSeed(run_seed, {3}); }
 

@@ -48,7 +48,7 @@ std::vector<double> ComputeTargets(const TransitionDataset& dataset, const QNetW
 
 // Seeds of a run's random pieces, derived from the run seed so that any part can be redone
 // alone (resume, retraining, shards) with the same bits.
-uint64_t IterationFitSeed(uint64_t run_seed, int iteration);               // {1, i}
+uint64_t IterationFitSeed(uint64_t run_seed, int iteration);                // {1, i}
 uint64_t RetrainFitSeed(uint64_t run_seed, int iteration, int seed_index);  // {2, i, j}
 uint64_t ModelFitSeed(uint64_t run_seed);                                   // {3}
 

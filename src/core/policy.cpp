@@ -29,8 +29,7 @@ EpsilonGreedyPolicy::EpsilonGreedyPolicy(std::shared_ptr<const Policy> base, dou
   }
 }
 
-void EpsilonGreedyPolicy::Act(const ObservationBatch& obs, uint8_t* actions,
-                              Rng* lane_rngs) const {
+void EpsilonGreedyPolicy::Act(const ObservationBatch& obs, uint8_t* actions, Rng* lane_rngs) const {
   base_->Act(obs, actions, lane_rngs);
   if (epsilon_ <= 0) return;
   for (int i = 0; i < obs.size; ++i) {

@@ -28,15 +28,34 @@ struct BlockState {
   std::vector<int32_t> gindex;
 
   explicit BlockState(int n)
-      : x(n), x_dot(n), theta(n), theta_dot(n), discounted(n), undiscounted(n), ox(n),
-        ox_dot(n), otheta(n), otheta_dot(n), lane(n), action(n), terminal(n), sin_theta(n),
-        cos_theta(n), rng(n), gx(n), gx_dot(n),
-        gtheta(n), gtheta_dot(n), gaction(n), grng(n), gindex(n) {}
+      : x(n),
+        x_dot(n),
+        theta(n),
+        theta_dot(n),
+        discounted(n),
+        undiscounted(n),
+        ox(n),
+        ox_dot(n),
+        otheta(n),
+        otheta_dot(n),
+        lane(n),
+        action(n),
+        terminal(n),
+        sin_theta(n),
+        cos_theta(n),
+        rng(n),
+        gx(n),
+        gx_dot(n),
+        gtheta(n),
+        gtheta_dot(n),
+        gaction(n),
+        grng(n),
+        gindex(n) {}
 };
 
 void RunBlock(const Policy& policy, const std::vector<RolloutLane>& lanes, int begin, int end,
-              const RolloutOptions& options, const std::vector<double>& discount,
-              BlockState& b, std::vector<RolloutOutcome>& outcomes) {
+              const RolloutOptions& options, const std::vector<double>& discount, BlockState& b,
+              std::vector<RolloutOutcome>& outcomes) {
   const bool stochastic = policy.IsStochastic();
   int n = end - begin;
   for (int i = 0; i < n; ++i) {
@@ -91,9 +110,9 @@ void RunBlock(const Policy& policy, const std::vector<RolloutLane>& lanes, int b
     SinCosBatch(options.trig, n, b.theta.data(), b.sin_theta.data(), b.cos_theta.data());
     StepBatchWithTrig(n, b.x.data(), b.x_dot.data(), b.theta.data(), b.theta_dot.data(),
                       b.action.data(), b.sin_theta.data(), b.cos_theta.data());
-    const int num_terminal = AccumulateRewards(n, b.x.data(), b.theta.data(), d,
-                                               b.discounted.data(), b.undiscounted.data(),
-                                               b.terminal.data());
+    const int num_terminal =
+        AccumulateRewards(n, b.x.data(), b.theta.data(), d, b.discounted.data(),
+                          b.undiscounted.data(), b.terminal.data());
     if (num_terminal == 0) continue;
     int w = 0;
     for (int i = 0; i < n; ++i) {

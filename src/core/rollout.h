@@ -20,10 +20,10 @@ struct RolloutLane {
 };
 
 struct RolloutOptions {
-  int horizon = 1000;   // K: at most this many transitions per lane
-  double gamma = 0.99;  // discount of the k-th reward is gamma^k (std::pow)
-  uint64_t seed = 0;    // stochastic policies: lane i draws from DeriveSeed(seed, {i})
-  int num_threads = 0;  // 0 = all hardware threads
+  int horizon = 1000;                // K: at most this many transitions per lane
+  double gamma = 0.99;               // discount of the k-th reward is gamma^k (std::pow)
+  uint64_t seed = 0;                 // stochastic policies: lane i draws from DeriveSeed(seed, {i})
+  int num_threads = 0;               // 0 = all hardware threads
   TrigMode trig = TrigMode::kExact;  // kSimd: SLEEF sin/cos (faster, not bit-exact)
   // Optional: set to true from another thread to stop early (outcomes are then partial).
   const std::atomic<bool>* cancel = nullptr;

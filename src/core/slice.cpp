@@ -21,10 +21,22 @@ std::vector<double> Linspace(double lo, double hi, int n) {
 
 void DefaultSweepRange(StateVariable v, double* lo, double* hi) {
   switch (v) {
-    case StateVariable::kX: *lo = -kXThreshold; *hi = kXThreshold; return;
-    case StateVariable::kXDot: *lo = -3.0; *hi = 3.0; return;
-    case StateVariable::kTheta: *lo = -kThetaThreshold; *hi = kThetaThreshold; return;
-    case StateVariable::kThetaDot: *lo = -3.5; *hi = 3.5; return;
+    case StateVariable::kX:
+      *lo = -kXThreshold;
+      *hi = kXThreshold;
+      return;
+    case StateVariable::kXDot:
+      *lo = -3.0;
+      *hi = 3.0;
+      return;
+    case StateVariable::kTheta:
+      *lo = -kThetaThreshold;
+      *hi = kThetaThreshold;
+      return;
+    case StateVariable::kThetaDot:
+      *lo = -3.5;
+      *hi = 3.5;
+      return;
   }
 }
 
@@ -77,7 +89,8 @@ QValues ComputeQValues(const Policy& policy, const std::vector<CartPoleState>& s
       double sem = 0;
       if (m > 1) {
         double var = 0;
-        for (int j = 0; j < m; ++j) var += (o[j].discounted_return - mean) * (o[j].discounted_return - mean);
+        for (int j = 0; j < m; ++j)
+          var += (o[j].discounted_return - mean) * (o[j].discounted_return - mean);
         sem = std::sqrt(var / (m - 1) / m);
       }
       (a == 0 ? q.q_left : q.q_right)[i] = mean;

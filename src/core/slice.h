@@ -17,7 +17,7 @@ namespace qscope {
 std::vector<double> Linspace(double lo, double hi, int n);
 
 struct QValueOptions {
-  int horizon = 1000;   // K
+  int horizon = 1000;  // K
   double gamma = 0.99;
   int samples = 1;      // M rollouts per (start, action) for stochastic policies
   uint64_t seed = 0;    // lane (start, action, sample) draws from DeriveSeed(seed, {lane})

@@ -8,8 +8,8 @@
 namespace qscope {
 
 std::vector<SliceJump> FindLargestJumps(const std::vector<double>& xs,
-                                        const std::vector<std::vector<double>>& curves,
-                                        int count, int min_separation) {
+                                        const std::vector<std::vector<double>>& curves, int count,
+                                        int min_separation) {
   std::vector<SliceJump> all;
   for (size_t a = 0; a < curves.size(); ++a) {
     const auto& y = curves[a];

@@ -39,14 +39,23 @@ FitResult FitMlp(const Eigen::MatrixXf& x, const Eigen::RowVectorXf& y, const Fi
   if (!(options.validation_fraction > 0 && options.validation_fraction < 1)) {
     throw std::invalid_argument("FitMlp: validation_fraction must be in (0, 1)");
   }
-  FitResult result{init ? *init : Mlp(static_cast<int>(x.rows()), options.hidden), {}, {}, 0, 0, 0, false, false};
+  FitResult result{init ? *init : Mlp(static_cast<int>(x.rows()), options.hidden),
+                   {},
+                   {},
+                   0,
+                   0,
+                   0,
+                   false,
+                   false};
   Mlp& net = result.net;
   if (!init) net.InitGlorotUniform(DeriveSeed(options.seed, {0}));
-  if (net.inputs() != x.rows()) throw std::invalid_argument("FitMlp: init net has the wrong input count");
+  if (net.inputs() != x.rows())
+    throw std::invalid_argument("FitMlp: init net has the wrong input count");
 
   std::vector<int> train_rows, val_rows;
   SplitRows(n, options.validation_fraction, DeriveSeed(options.seed, {1}), &train_rows, &val_rows);
-  if (train_rows.empty() || val_rows.empty()) throw std::invalid_argument("FitMlp: too few rows to split");
+  if (train_rows.empty() || val_rows.empty())
+    throw std::invalid_argument("FitMlp: too few rows to split");
   // contiguous copies: training gathers from xt by permuted position, validation is a block
   const int num_train = static_cast<int>(train_rows.size());
   Eigen::MatrixXf xt(x.rows(), num_train), xv(x.rows(), val_rows.size());

@@ -14,15 +14,15 @@
 namespace qscope {
 
 struct FitOptions {
-  int hidden = 64;                    // hidden units
-  int batch_size = 100;               // rows per Adam step; the last batch may be smaller
-  AdamOptions adam;                   // lr 0.01, betas 0.9 / 0.999, epsilon 1e-7
-  double validation_fraction = 0.3;   // share of rows held out (rounded to nearest row)
-  int patience = 50;                  // stop after this many epochs without improvement
-  int max_epochs = 2000;              // cap; hitting it is reported in FitResult::hit_cap
+  int hidden = 64;                   // hidden units
+  int batch_size = 100;              // rows per Adam step; the last batch may be smaller
+  AdamOptions adam;                  // lr 0.01, betas 0.9 / 0.999, epsilon 1e-7
+  double validation_fraction = 0.3;  // share of rows held out (rounded to nearest row)
+  int patience = 50;                 // stop after this many epochs without improvement
+  int max_epochs = 2000;             // cap; hitting it is reported in FitResult::hit_cap
   // Streams: init DeriveSeed(seed, {0}), split {1}, epoch shuffles {2}.
   uint64_t seed = 0;
-  const std::atomic<bool>* cancel = nullptr;  // optional: stop early (result then partial)
+  const std::atomic<bool>* cancel = nullptr;    // optional: stop early (result then partial)
   std::atomic<int64_t>* epochs_done = nullptr;  // optional: progress counter
 };
 

@@ -23,8 +23,7 @@ Trajectory RecordTrajectory(const Policy& policy, const CartPoleState& start, in
       action = static_cast<uint8_t>(first_action);
     } else {
       const Observation o = ToObservation(s);
-      policy.Act({&o.x, &o.x_dot, &o.theta, &o.theta_dot, 1}, &action,
-                 stochastic ? &rng : nullptr);
+      policy.Act({&o.x, &o.x_dot, &o.theta, &o.theta_dot, 1}, &action, stochastic ? &rng : nullptr);
     }
     s = Step(s, action);
     // the rollouts' reward form and summation order, so the returns match them bit for bit

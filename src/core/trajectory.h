@@ -12,8 +12,8 @@
 namespace qscope {
 
 struct TrajectoryOptions {
-  int max_steps = 1000;  // transitions at most (K for a Q-value, 5,000 for an evaluation)
-  double gamma = 0.99;   // discount of the k-th reward is gamma^k (std::pow), as rollouts
+  int max_steps = 1000;    // transitions at most (K for a Q-value, 5,000 for an evaluation)
+  double gamma = 0.99;     // discount of the k-th reward is gamma^k (std::pow), as rollouts
   uint64_t lane_seed = 0;  // stochastic policies draw from Rng(lane_seed) (a rollout lane's
                            // stream is DeriveSeed(seed, {lane}))
 };

@@ -29,8 +29,9 @@ std::vector<std::string> WriteFigure(const Figure& figure, const std::string& ou
       const int r = static_cast<int>(i) / cols, c = static_cast<int>(i) % cols;
       ImGui::SetCursorPos(ImVec2(static_cast<float>(c * figure.panel_width),
                                  static_cast<float>(r * figure.panel_height)));
-      ui::DrawPlot(figure.panels[i].stem.c_str(), figure.panels[i].spec, &states[i],
-                   ImVec2(static_cast<float>(figure.panel_width), static_cast<float>(figure.panel_height)));
+      ui::DrawPlot(
+          figure.panels[i].stem.c_str(), figure.panels[i].spec, &states[i],
+          ImVec2(static_cast<float>(figure.panel_width), static_cast<float>(figure.panel_height)));
     }
     ImGui::End();
     ImGui::PopStyleVar(2);

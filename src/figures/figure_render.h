@@ -12,7 +12,7 @@
 namespace qscope::figures {
 
 struct FigurePanel {
-  std::string stem;    // file name of the panel's SVG/CSV without extension, e.g. "fig3a"
+  std::string stem;  // file name of the panel's SVG/CSV without extension, e.g. "fig3a"
   ui::PlotSpec spec;
   ui::PlotState state;  // auto-fit unless limits are set
 };
@@ -21,7 +21,7 @@ struct Figure {
   std::string stem;  // composite PNG name without extension, e.g. "fig3"
   std::vector<FigurePanel> panels;
   int columns = 2;
-  int panel_width = 800;   // pixels of one panel in the PNG
+  int panel_width = 800;  // pixels of one panel in the PNG
   int panel_height = 500;
 };
 

@@ -84,15 +84,17 @@ ui::PlotSpec PolicyPerformancePlot(const IterationSeries& s, const std::string& 
   return p;
 }
 
-ui::PlotSpec RetrainPlot(const IterationSeries& original, const std::vector<RetrainRecord>& retrains,
-                         int first, int last, const std::string& title) {
+ui::PlotSpec RetrainPlot(const IterationSeries& original,
+                         const std::vector<RetrainRecord>& retrains, int first, int last,
+                         const std::string& title) {
   ui::PlotSpec p;
   p.title = title;
   p.x.label = "iteration";
   p.y.label = "mean return";
   std::map<int, std::vector<double>> by_iteration;
   for (const auto& r : retrains) {
-    if (r.iteration >= first && r.iteration <= last) by_iteration[r.iteration].push_back(r.eval.mean_return);
+    if (r.iteration >= first && r.iteration <= last)
+      by_iteration[r.iteration].push_back(r.eval.mean_return);
   }
   ui::Series boxes;
   boxes.kind = ui::SeriesKind::kBoxes;
@@ -218,7 +220,8 @@ CollapsePair PickCollapsePair(const IterationSeries& s) {
       c.success = static_cast<int>(i);
       c.collapse = static_cast<int>(i + 1);
       c.rule_met = true;
-      c.why = "iteration " + std::to_string(i) + " is the first successful iteration followed by a collapse";
+      c.why = "iteration " + std::to_string(i) +
+              " is the first successful iteration followed by a collapse";
       return c;
     }
   }

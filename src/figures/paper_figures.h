@@ -21,11 +21,11 @@ namespace qscope::figures {
 
 // Iteration-wise policy performance of one run (complete iterations only).
 struct IterationSeries {
-  std::string algorithm;             // "nfq", "bsf", "bsf-real"
-  std::vector<double> iteration;     // 0, 1, ...
-  std::vector<double> mean_return;   // over the evaluation episodes
-  std::vector<double> fraction_full; // share of episodes reaching the step cap
-  std::vector<bool> successful;      // every episode reached the cap
+  std::string algorithm;              // "nfq", "bsf", "bsf-real"
+  std::vector<double> iteration;      // 0, 1, ...
+  std::vector<double> mean_return;    // over the evaluation episodes
+  std::vector<double> fraction_full;  // share of episodes reaching the step cap
+  std::vector<bool> successful;       // every episode reached the cap
   int max_steps = 5000;
 };
 
@@ -42,8 +42,9 @@ ui::PlotSpec PolicyPerformancePlot(const IterationSeries& s, const std::string& 
 
 // Original mean return per iteration (line) and box plots of the retrained policies' mean
 // returns over seeds, for iterations first..last that have retrain data.
-ui::PlotSpec RetrainPlot(const IterationSeries& original, const std::vector<RetrainRecord>& retrains,
-                         int first, int last, const std::string& title);
+ui::PlotSpec RetrainPlot(const IterationSeries& original,
+                         const std::vector<RetrainRecord>& retrains, int first, int last,
+                         const std::string& title);
 
 // Per iteration: number of retrains, median / quartiles / min / max of their mean returns,
 // share successful.
@@ -62,10 +63,10 @@ std::vector<RetrainSpread> SummarizeRetrains(const IterationSeries& original,
 // A theta slice: true Q of a policy for both first actions (dots; error band when the policy
 // is stochastic) and, optionally, a fitted net's Q along the same states (lines).
 struct QSliceData {
-  std::string policy;              // legend text, e.g. "pi_18"
-  std::string fitted_name;         // e.g. "Q_19"; empty: no fitted lines
+  std::string policy;       // legend text, e.g. "pi_18"
+  std::string fitted_name;  // e.g. "Q_19"; empty: no fitted lines
   StateVariable sweep = StateVariable::kTheta;
-  std::vector<double> x;           // swept values
+  std::vector<double> x;  // swept values
   QValues truth;
   std::vector<double> fitted_left, fitted_right;
 };

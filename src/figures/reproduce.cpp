@@ -45,7 +45,9 @@ void RunStep(const StepRunner& run_step, const std::vector<std::string>& args) {
   for (const auto& a : args) text += " " + a;
   Log("running qscope%s", text);
   const int code = run_step(args);
-  if (code != 0) throw std::runtime_error("step 'qscope" + text + "' failed with exit code " + std::to_string(code));
+  if (code != 0)
+    throw std::runtime_error("step 'qscope" + text + "' failed with exit code " +
+                             std::to_string(code));
 }
 
 // A computed slice on disk: DIR/data/<name>.npy, columns x, q_left, q_right, sem_left,
@@ -90,9 +92,14 @@ void SaveCachedSlice(const std::string& base, const nlohmann::json& stamp, const
 CachedSlice ThetaSlice(const std::string& out, const std::string& name, const Policy& policy,
                        const std::string& policy_id, double lo, double hi, int points, int samples,
                        const Profile& profile, int threads) {
-  const nlohmann::json stamp = {{"policy", policy_id}, {"lo", lo}, {"hi", hi}, {"points", points},
+  const nlohmann::json stamp = {{"policy", policy_id},
+                                {"lo", lo},
+                                {"hi", hi},
+                                {"points", points},
                                 {"samples", policy.IsStochastic() ? samples : 1},
-                                {"horizon", profile.horizon}, {"gamma", 0.99}, {"seed", 0}};
+                                {"horizon", profile.horizon},
+                                {"gamma", 0.99},
+                                {"seed", 0}};
   const std::string base = out + "/data/" + name;
   CachedSlice s;
   if (LoadCachedSlice(base, stamp, &s)) {
@@ -191,13 +198,28 @@ std::vector<std::string> Reproduce(const ReproduceOptions& o, const StepRunner& 
   // 1. the three algorithms
   if (!o.figures_only) {
     for (const char* algo : kAlgorithms) {
-      RunStep(run_step, {"train", "--algo", algo, "--iterations", std::to_string(p.iterations),
-                         "--seeds", "0-" + std::to_string(p.seeds - 1), "--run",
-                         o.out_dir + "/runs/" + algo, "--resume", "--dataset-size",
-                         std::to_string(p.dataset_size), "--horizon", std::to_string(p.horizon),
-                         "--eval-episodes", std::to_string(p.eval_episodes), "--eval-max-steps",
-                         std::to_string(p.eval_max_steps), "--max-epochs",
-                         std::to_string(p.max_epochs), "--threads", threads});
+      RunStep(run_step, {"train",
+                         "--algo",
+                         algo,
+                         "--iterations",
+                         std::to_string(p.iterations),
+                         "--seeds",
+                         "0-" + std::to_string(p.seeds - 1),
+                         "--run",
+                         o.out_dir + "/runs/" + algo,
+                         "--resume",
+                         "--dataset-size",
+                         std::to_string(p.dataset_size),
+                         "--horizon",
+                         std::to_string(p.horizon),
+                         "--eval-episodes",
+                         std::to_string(p.eval_episodes),
+                         "--eval-max-steps",
+                         std::to_string(p.eval_max_steps),
+                         "--max-epochs",
+                         std::to_string(p.max_epochs),
+                         "--threads",
+                         threads});
     }
     // 2. retraining of the real-dyn run's first iterations (Fig. 2)
     const int last = std::min(p.retrain_last, p.iterations - 1);
@@ -207,8 +229,8 @@ std::vector<std::string> Reproduce(const ReproduceOptions& o, const StepRunner& 
   }
 
   // 3. data for the figures
-  std::vector<IterationSeries> series;          // seed 0 of each algorithm
-  std::vector<std::vector<double>> shares(3);   // per algorithm, per seed
+  std::vector<IterationSeries> series;         // seed 0 of each algorithm
+  std::vector<std::vector<double>> shares(3);  // per algorithm, per seed
   for (int a = 0; a < 3; ++a) {
     for (int seed = 0; seed < p.seeds; ++seed) {
       const std::string dir = SeedDir(o.out_dir, kAlgorithms[a], seed);
@@ -218,14 +240,16 @@ std::vector<std::string> Reproduce(const ReproduceOptions& o, const StepRunner& 
       if (seed == 0) series.push_back(s);
     }
     if (static_cast<int>(series.size()) != a + 1) {
-      throw StoreError(SeedDir(o.out_dir, kAlgorithms[a], 0) + ": no run (run without --figures-only first)");
+      throw StoreError(SeedDir(o.out_dir, kAlgorithms[a], 0) +
+                       ": no run (run without --figures-only first)");
     }
   }
   const RunDirectory real_run(SeedDir(o.out_dir, "bsf-real", 0));
   const IterationSeries& real = series[2];
   const std::vector<RetrainRecord> retrains = real_run.ListRetrains();
   const CollapsePair pair = PickCollapsePair(real);
-  if (pair.success < 0) throw std::runtime_error("the real-dyn run needs at least two iterations for Fig. 3");
+  if (pair.success < 0)
+    throw std::runtime_error("the real-dyn run needs at least two iterations for Fig. 3");
   Log("Fig. 3 iterations: %s", pair.why);
 
   // nets: pi_i is greedy w.r.t. Q_i; the net fitted on pi_i's targets is Q_{i+1}
@@ -236,17 +260,21 @@ std::vector<std::string> Reproduce(const ReproduceOptions& o, const StepRunner& 
   auto pi_j = std::make_shared<GreedyNetPolicy>(net_of(j));
   const double T = kThetaThreshold;
   const std::string si = std::to_string(i), sj = std::to_string(j);
-  CachedSlice a_slice = ThetaSlice(o.out_dir, "fig3a_pi" + si, *pi_i, "greedy:bsf-real/seed_0000/" + si, -T, T,
-                                   p.slice_points, 1, p, o.threads);
-  CachedSlice b_slice = ThetaSlice(o.out_dir, "fig3b_pi" + sj, *pi_j, "greedy:bsf-real/seed_0000/" + sj, -T, T,
-                                   p.slice_points, 1, p, o.threads);
+  CachedSlice a_slice =
+      ThetaSlice(o.out_dir, "fig3a_pi" + si, *pi_i, "greedy:bsf-real/seed_0000/" + si, -T, T,
+                 p.slice_points, 1, p, o.threads);
+  CachedSlice b_slice =
+      ThetaSlice(o.out_dir, "fig3b_pi" + sj, *pi_j, "greedy:bsf-real/seed_0000/" + sj, -T, T,
+                 p.slice_points, 1, p, o.threads);
   EpsilonGreedyPolicy eps(pi_i, 0.05);
-  CachedSlice c_slice = ThetaSlice(o.out_dir, "fig3c_eps_pi" + si, eps, "epsilon0.05:bsf-real/seed_0000/" + si,
-                                   -T, T, p.epsilon_points, p.epsilon_samples, p, o.threads);
+  CachedSlice c_slice =
+      ThetaSlice(o.out_dir, "fig3c_eps_pi" + si, eps, "epsilon0.05:bsf-real/seed_0000/" + si, -T, T,
+                 p.epsilon_points, p.epsilon_samples, p, o.threads);
   // (d): (b) re-sampled at full resolution around its largest jump in the inner half of the
   // angle range (near +-T the jumps are the trivial ones into immediate failure)
   double centre = 0;
-  for (const SliceJump& jump : FindLargestJumps(b_slice.x, {b_slice.q.q_left, b_slice.q.q_right}, 64)) {
+  for (const SliceJump& jump :
+       FindLargestJumps(b_slice.x, {b_slice.q.q_left, b_slice.q.q_right}, 64)) {
     const double mid = 0.5 * (jump.x0 + jump.x1);
     if (std::abs(mid) <= T / 2) {
       centre = mid;
@@ -256,11 +284,13 @@ std::vector<std::string> Reproduce(const ReproduceOptions& o, const StepRunner& 
   const double step = b_slice.x.size() > 1 ? b_slice.x[1] - b_slice.x[0] : 1e-3;
   const double d_lo = std::max(-T, centre - 25 * step);
   const double d_hi = std::min(T, centre + 25 * step);
-  CachedSlice d_slice = ThetaSlice(o.out_dir, "fig3d_pi" + sj + "_magnified", *pi_j,
-                                   "greedy:bsf-real/seed_0000/" + sj, d_lo, d_hi, p.magnify_points, 1, p, o.threads);
-  CachedSlice left = ThetaSlice(o.out_dir, "fig4a_left", PushLeftPolicy{}, "left", -T, T, p.slice_points, 1, p, o.threads);
-  CachedSlice anti = ThetaSlice(o.out_dir, "fig4b_antiangle", AntiAnglePolicy{}, "anti-angle", -T, T,
+  CachedSlice d_slice =
+      ThetaSlice(o.out_dir, "fig3d_pi" + sj + "_magnified", *pi_j,
+                 "greedy:bsf-real/seed_0000/" + sj, d_lo, d_hi, p.magnify_points, 1, p, o.threads);
+  CachedSlice left = ThetaSlice(o.out_dir, "fig4a_left", PushLeftPolicy{}, "left", -T, T,
                                 p.slice_points, 1, p, o.threads);
+  CachedSlice anti = ThetaSlice(o.out_dir, "fig4b_antiangle", AntiAnglePolicy{}, "anti-angle", -T,
+                                T, p.slice_points, 1, p, o.threads);
 
   auto slice_data = [&](const CachedSlice& s, const std::string& policy, int fitted) {
     QSliceData d;
@@ -304,29 +334,47 @@ std::vector<std::string> Reproduce(const ReproduceOptions& o, const StepRunner& 
     Figure f;
     f.stem = "fig2";
     f.columns = 1;
-    f.panels.push_back({"fig2_retrain", RetrainPlot(real, retrains, p.retrain_first, p.retrain_last,
-                                                    "BSF-NFQ-real-dyn: original vs retrained on saved targets (" +
-                                                        std::to_string(p.retrain_seeds) + " seeds)"), {}});
+    f.panels.push_back({"fig2_retrain",
+                        RetrainPlot(real, retrains, p.retrain_first, p.retrain_last,
+                                    "BSF-NFQ-real-dyn: original vs retrained on saved targets (" +
+                                        std::to_string(p.retrain_seeds) + " seeds)"),
+                        {}});
     emit(f);
   }
   {
     Figure f;
     f.stem = "fig3";
     f.columns = 2;
-    f.panels.push_back({"fig3a", QSlicePlot(slice_data(a_slice, "pi_" + si, i + 1), "(a) policy from iteration " + si), {}});
-    f.panels.push_back({"fig3b", QSlicePlot(slice_data(b_slice, "pi_" + sj, j + 1), "(b) policy from iteration " + sj), {}});
-    f.panels.push_back({"fig3c", QSlicePlot(slice_data(c_slice, "eps_pi_" + si, i + 1),
-                                            "(c) epsilon-greedy (0.05) policy from iteration " + si), {}});
-    f.panels.push_back({"fig3d", QSlicePlot(slice_data(d_slice, "pi_" + sj, j + 1),
-                                            "(d) policy from iteration " + sj + " - magnified"), {}});
+    f.panels.push_back(
+        {"fig3a",
+         QSlicePlot(slice_data(a_slice, "pi_" + si, i + 1), "(a) policy from iteration " + si),
+         {}});
+    f.panels.push_back(
+        {"fig3b",
+         QSlicePlot(slice_data(b_slice, "pi_" + sj, j + 1), "(b) policy from iteration " + sj),
+         {}});
+    f.panels.push_back({"fig3c",
+                        QSlicePlot(slice_data(c_slice, "eps_pi_" + si, i + 1),
+                                   "(c) epsilon-greedy (0.05) policy from iteration " + si),
+                        {}});
+    f.panels.push_back({"fig3d",
+                        QSlicePlot(slice_data(d_slice, "pi_" + sj, j + 1),
+                                   "(d) policy from iteration " + sj + " - magnified"),
+                        {}});
     emit(f);
   }
   {
     Figure f;
     f.stem = "fig4";
     f.columns = 2;
-    f.panels.push_back({"fig4a", QSlicePlot(slice_data(left, "left", -1), "(a) policy that always pushes left"), {}});
-    f.panels.push_back({"fig4b", QSlicePlot(slice_data(anti, "anti", -1), "(b) policy against the pole angle"), {}});
+    f.panels.push_back(
+        {"fig4a",
+         QSlicePlot(slice_data(left, "left", -1), "(a) policy that always pushes left"),
+         {}});
+    f.panels.push_back(
+        {"fig4b",
+         QSlicePlot(slice_data(anti, "anti", -1), "(b) policy against the pole angle"),
+         {}});
     emit(f);
   }
 
@@ -342,8 +390,9 @@ std::vector<std::string> Reproduce(const ReproduceOptions& o, const StepRunner& 
   for (int a = 0; a < 3; ++a) {
     std::string per_seed;
     for (double s : shares[a]) per_seed += (per_seed.empty() ? "" : ", ") + Fixed(100 * s, 0) + "%";
-    md << "| " << kAlgorithmTitles[a] << " | " << per_seed << " | " << Fixed(100 * Mean(shares[a]), 1)
-       << "% | " << Fixed(100 * Std(shares[a]), 1) << "% | " << paper_share[a] << " |\n";
+    md << "| " << kAlgorithmTitles[a] << " | " << per_seed << " | "
+       << Fixed(100 * Mean(shares[a]), 1) << "% | " << Fixed(100 * Std(shares[a]), 1) << "% | "
+       << paper_share[a] << " |\n";
   }
   md << "\n## Retraining on saved targets (Fig. 2, real-dyn seed 0)\n\n";
   md << "| iteration | original | retrains | median | q1 | q3 | min | max | successful |\n"
@@ -351,18 +400,23 @@ std::vector<std::string> Reproduce(const ReproduceOptions& o, const StepRunner& 
   for (const auto& r : SummarizeRetrains(real, retrains)) {
     md << "| " << r.iteration << " | " << Fixed(r.original, 1) << " | " << r.count << " | "
        << Fixed(r.median, 1) << " | " << Fixed(r.q1, 1) << " | " << Fixed(r.q3, 1) << " | "
-       << Fixed(r.min, 1) << " | " << Fixed(r.max, 1) << " | " << Fixed(100 * r.share_successful, 0) << "% |\n";
+       << Fixed(r.min, 1) << " | " << Fixed(r.max, 1) << " | " << Fixed(100 * r.share_successful, 0)
+       << "% |\n";
   }
-  md << "\n## Q-slices: discontinuities (jumps between neighbouring points > " << kJumpThreshold << ")\n\n";
-  md << "Fig. 3 uses iterations " << i << " and " << j << " of the real-dyn run: " << pair.why << ".\n\n";
-  md << "| slice | points | jumps > " << kJumpThreshold << " | largest jump | at theta |\n|---|---|---|---|---|\n";
+  md << "\n## Q-slices: discontinuities (jumps between neighbouring points > " << kJumpThreshold
+     << ")\n\n";
+  md << "Fig. 3 uses iterations " << i << " and " << j << " of the real-dyn run: " << pair.why
+     << ".\n\n";
+  md << "| slice | points | jumps > " << kJumpThreshold
+     << " | largest jump | at theta |\n|---|---|---|---|---|\n";
   struct Row {
     const char* name;
     const CachedSlice* s;
   };
-  for (const Row& r : {Row{"Fig. 3a greedy pi_i", &a_slice}, Row{"Fig. 3b greedy pi_i+1", &b_slice},
-                       Row{"Fig. 3c epsilon-greedy pi_i", &c_slice}, Row{"Fig. 3d magnified", &d_slice},
-                       Row{"Fig. 4a always-left", &left}, Row{"Fig. 4b anti-angle", &anti}}) {
+  for (const Row& r :
+       {Row{"Fig. 3a greedy pi_i", &a_slice}, Row{"Fig. 3b greedy pi_i+1", &b_slice},
+        Row{"Fig. 3c epsilon-greedy pi_i", &c_slice}, Row{"Fig. 3d magnified", &d_slice},
+        Row{"Fig. 4a always-left", &left}, Row{"Fig. 4b anti-angle", &anti}}) {
     const JumpSummary js = SummarizeJumps(r.s->x, r.s->q, kJumpThreshold);
     md << "| " << r.name << " | " << r.s->x.size() << " | " << js.count_above << " | "
        << Fixed(js.largest, 3) << " | " << Fixed(js.largest_at, 6) << " |\n";

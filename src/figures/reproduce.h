@@ -19,10 +19,10 @@ namespace qscope::figures {
 // README's main job); "tiny" is for the test suite.
 struct Profile {
   std::string name;
-  int iterations = 100;        // per algorithm and seed
-  int seeds = 3;               // training seeds per algorithm
+  int iterations = 100;  // per algorithm and seed
+  int seeds = 3;         // training seeds per algorithm
   int dataset_size = 20000;
-  int horizon = 1000;          // K of the BSF targets and of the true-Q slices
+  int horizon = 1000;  // K of the BSF targets and of the true-Q slices
   int eval_episodes = 1000;
   int eval_max_steps = 5000;
   int max_epochs = 2000;

@@ -63,7 +63,8 @@ struct FrameDriver::Impl {
   // Makes this driver's GL and ImGui contexts current (several drivers may coexist).
   void MakeCurrent() {
     if (!OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, width, height)) {
-      throw RenderError("OSMesaMakeCurrent failed for " + std::to_string(width) + "x" + std::to_string(height));
+      throw RenderError("OSMesaMakeCurrent failed for " + std::to_string(width) + "x" +
+                        std::to_string(height));
     }
     t_current_context_id = context_id;
     if (imgui) ImGui::SetCurrentContext(imgui);
@@ -78,17 +79,21 @@ struct FrameDriver::Impl {
     const float px = std::round(options.base_font_px * scale);
     io.FontDefault = io.Fonts->AddFontFromFileTTF(font_path.c_str(), px, &config);
     title_font = io.Fonts->AddFontFromFileTTF(font_path.c_str(), std::round(px * 1.3f), &config);
-    if (!io.FontDefault || !title_font) throw RenderError(font_path + ": cannot load TrueType font");
+    if (!io.FontDefault || !title_font)
+      throw RenderError(font_path + ": cannot load TrueType font");
     ImGuiStyle style;
-    if (options.dark_style) ImGui::StyleColorsDark(&style);
-    else ImGui::StyleColorsLight(&style);
+    if (options.dark_style)
+      ImGui::StyleColorsDark(&style);
+    else
+      ImGui::StyleColorsLight(&style);
     style.ScaleAllSizes(scale);
     ImGui::GetStyle() = style;
   }
 
   void SetSize(int w, int h) {
     if (w < 1 || h < 1 || w > 16384 || h > 16384) {
-      throw RenderError("image size " + std::to_string(w) + "x" + std::to_string(h) + " out of range 1..16384");
+      throw RenderError("image size " + std::to_string(w) + "x" + std::to_string(h) +
+                        " out of range 1..16384");
     }
     width = w;
     height = h;
@@ -110,8 +115,12 @@ struct FrameDriver::Impl {
   void Apply(const InputEvent& e) {
     ImGuiIO& io = ImGui::GetIO();
     switch (e.type) {
-      case InputEvent::Type::kMouseMove: mouse_pos = ImVec2(e.x, e.y); break;
-      case InputEvent::Type::kMouseLeave: mouse_pos = ImVec2(-FLT_MAX, -FLT_MAX); break;
+      case InputEvent::Type::kMouseMove:
+        mouse_pos = ImVec2(e.x, e.y);
+        break;
+      case InputEvent::Type::kMouseLeave:
+        mouse_pos = ImVec2(-FLT_MAX, -FLT_MAX);
+        break;
       case InputEvent::Type::kMouseButton:
         if (e.button >= 0 && e.button < 5) mouse_down[e.button] = e.down;
         break;
@@ -124,9 +133,14 @@ struct FrameDriver::Impl {
         if (k > 0 && k < static_cast<int>(Key::kCount)) io.KeysDown[k] = e.down;
         break;
       }
-      case InputEvent::Type::kChar: io.AddInputCharacter(e.codepoint); break;
-      case InputEvent::Type::kResize: SetSize(e.width, e.height); break;
-      case InputEvent::Type::kFrameBreak: break;
+      case InputEvent::Type::kChar:
+        io.AddInputCharacter(e.codepoint);
+        break;
+      case InputEvent::Type::kResize:
+        SetSize(e.width, e.height);
+        break;
+      case InputEvent::Type::kFrameBreak:
+        break;
     }
     auto down = [&](Key k) { return io.KeysDown[static_cast<int>(k)]; };
     io.KeyCtrl = down(Key::kLeftCtrl) || down(Key::kRightCtrl);
@@ -140,9 +154,21 @@ FrameDriver::FrameDriver(const FrameDriverOptions& options) : impl_(std::make_un
   Impl& d = *impl_;
   d.options = options;
   d.font_path = options.font_path.empty() ? FindFont() : options.font_path;
-  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
-                         OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         0,
+                         OSMESA_STENCIL_BITS,
+                         0,
+                         OSMESA_ACCUM_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         3,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         3,
+                         0};
   d.context = OSMesaCreateContextAttribs(attribs, nullptr);
   if (!d.context) throw RenderError("OSMesa: cannot create an OpenGL 3.3 core context");
   IMGUI_CHECKVERSION();
@@ -153,20 +179,35 @@ FrameDriver::FrameDriver(const FrameDriverOptions& options) : impl_(std::make_un
   io.LogFilename = nullptr;
   io.BackendPlatformName = "qscope_frame_driver";
   io.ConfigFlags |= ImGuiConfigFlags_NavEnableKeyboard;
-  const std::pair<ImGuiKey, Key> key_map[] = {
-      {ImGuiKey_Tab, Key::kTab}, {ImGuiKey_LeftArrow, Key::kLeft}, {ImGuiKey_RightArrow, Key::kRight},
-      {ImGuiKey_UpArrow, Key::kUp}, {ImGuiKey_DownArrow, Key::kDown}, {ImGuiKey_PageUp, Key::kPageUp},
-      {ImGuiKey_PageDown, Key::kPageDown}, {ImGuiKey_Home, Key::kHome}, {ImGuiKey_End, Key::kEnd},
-      {ImGuiKey_Insert, Key::kInsert}, {ImGuiKey_Delete, Key::kDelete}, {ImGuiKey_Backspace, Key::kBackspace},
-      {ImGuiKey_Space, Key::kSpace}, {ImGuiKey_Enter, Key::kEnter}, {ImGuiKey_Escape, Key::kEscape},
-      {ImGuiKey_KeyPadEnter, Key::kKeypadEnter}, {ImGuiKey_A, Key::kA}, {ImGuiKey_C, Key::kC},
-      {ImGuiKey_V, Key::kV}, {ImGuiKey_X, Key::kX}, {ImGuiKey_Y, Key::kY}, {ImGuiKey_Z, Key::kZ}};
+  const std::pair<ImGuiKey, Key> key_map[] = {{ImGuiKey_Tab, Key::kTab},
+                                              {ImGuiKey_LeftArrow, Key::kLeft},
+                                              {ImGuiKey_RightArrow, Key::kRight},
+                                              {ImGuiKey_UpArrow, Key::kUp},
+                                              {ImGuiKey_DownArrow, Key::kDown},
+                                              {ImGuiKey_PageUp, Key::kPageUp},
+                                              {ImGuiKey_PageDown, Key::kPageDown},
+                                              {ImGuiKey_Home, Key::kHome},
+                                              {ImGuiKey_End, Key::kEnd},
+                                              {ImGuiKey_Insert, Key::kInsert},
+                                              {ImGuiKey_Delete, Key::kDelete},
+                                              {ImGuiKey_Backspace, Key::kBackspace},
+                                              {ImGuiKey_Space, Key::kSpace},
+                                              {ImGuiKey_Enter, Key::kEnter},
+                                              {ImGuiKey_Escape, Key::kEscape},
+                                              {ImGuiKey_KeyPadEnter, Key::kKeypadEnter},
+                                              {ImGuiKey_A, Key::kA},
+                                              {ImGuiKey_C, Key::kC},
+                                              {ImGuiKey_V, Key::kV},
+                                              {ImGuiKey_X, Key::kX},
+                                              {ImGuiKey_Y, Key::kY},
+                                              {ImGuiKey_Z, Key::kZ}};
   for (const auto& [imgui_key, key] : key_map) io.KeyMap[imgui_key] = static_cast<int>(key);
   d.buffer.assign(4, 0);
   d.width = d.height = 1;
   d.MakeCurrent();
   d.SetSize(options.width, options.height);
-  if (!ImGui_ImplOpenGL3_Init("#version 330 core")) throw RenderError("ImGui OpenGL3 backend: init failed");
+  if (!ImGui_ImplOpenGL3_Init("#version 330 core"))
+    throw RenderError("ImGui OpenGL3 backend: init failed");
 }
 
 static FrameDriverOptions SizedOptions(int width, int height) {
@@ -234,7 +275,8 @@ bool FrameDriver::Capture() {
   return !changed_rect_.Empty();
 }
 
-void FrameDriver::Screenshot(const std::function<void()>& draw, const std::string& png_path, int frames) {
+void FrameDriver::Screenshot(const std::function<void()>& draw, const std::string& png_path,
+                             int frames) {
   Settle(draw, frames);
   WritePng(png_path, image_);
 }

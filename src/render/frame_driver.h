@@ -31,12 +31,12 @@ class RenderError : public std::runtime_error {
 };
 
 struct FrameDriverOptions {
-  int width = 1600;                   // image size in pixels
+  int width = 1600;  // image size in pixels
   int height = 1000;
-  double time_step = 1.0 / 60.0;      // seconds per frame fed to ImGui (fixed, reproducible)
-  float base_font_px = 16.0f;         // font size at the reference size 1600x1000
-  std::string font_path;              // empty: FindFont() (Debian DejaVu, then assets/)
-  bool dark_style = false;            // ImGui dark colours; default light (paper-like)
+  double time_step = 1.0 / 60.0;  // seconds per frame fed to ImGui (fixed, reproducible)
+  float base_font_px = 16.0f;     // font size at the reference size 1600x1000
+  std::string font_path;          // empty: FindFont() (Debian DejaVu, then assets/)
+  bool dark_style = false;        // ImGui dark colours; default light (paper-like)
 };
 
 // UI scale for an image size: 1 at 1600x1000, proportional to the smaller relative side, so a

@@ -25,7 +25,8 @@ const ShaderProgram& ColormapProgram() {
 }  // namespace
 
 HeatmapTexture::~HeatmapTexture() {
-  if (!values_tex_ || context_id_ != CurrentContextId()) return;  // other context: nothing to free here
+  if (!values_tex_ || context_id_ != CurrentContextId())
+    return;  // other context: nothing to free here
   if (fbo_) glDeleteFramebuffers(1, &fbo_);
   if (vao_) glDeleteVertexArrays(1, &vao_);
   GLuint tex[3] = {values_tex_, lut_tex_, out_tex_};
@@ -40,7 +41,8 @@ void HeatmapTexture::Update(const std::vector<float>& values, int nx, int ny, do
   const ShaderProgram& program = ColormapProgram();
 
   // save the state ImGui's backend does not restore itself
-  GLint prev_fbo = 0, prev_viewport[4], prev_program = 0, prev_vao = 0, prev_tex = 0, prev_active = 0;
+  GLint prev_fbo = 0, prev_viewport[4], prev_program = 0, prev_vao = 0, prev_tex = 0,
+        prev_active = 0;
   glGetIntegerv(GL_FRAMEBUFFER_BINDING, &prev_fbo);
   glGetIntegerv(GL_VIEWPORT, prev_viewport);
   glGetIntegerv(GL_CURRENT_PROGRAM, &prev_program);

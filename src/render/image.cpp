@@ -1,12 +1,12 @@
 #include "render/image.h"
 
+#include <stb_image.h>
+#include <stb_image_write.h>  // implementation comes from libstb (linked via pkg-config imgui)
+
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
-
-#include <stb_image.h>
-#include <stb_image_write.h>  // implementation comes from libstb (linked via pkg-config imgui)
 
 namespace qscope::render {
 
@@ -18,10 +18,14 @@ PixelRect ChangedRect(const RgbaImage& before, const RgbaImage& after) {
   const int w = after.width, h = after.height;
   const size_t row_bytes = static_cast<size_t>(w) * 4;
   int y0 = 0;
-  while (y0 < h && std::memcmp(&before.pixels[y0 * row_bytes], &after.pixels[y0 * row_bytes], row_bytes) == 0) ++y0;
+  while (y0 < h &&
+         std::memcmp(&before.pixels[y0 * row_bytes], &after.pixels[y0 * row_bytes], row_bytes) == 0)
+    ++y0;
   if (y0 == h) return {};
   int y1 = h;
-  while (y1 > y0 && std::memcmp(&before.pixels[(y1 - 1) * row_bytes], &after.pixels[(y1 - 1) * row_bytes], row_bytes) == 0) --y1;
+  while (y1 > y0 && std::memcmp(&before.pixels[(y1 - 1) * row_bytes],
+                                &after.pixels[(y1 - 1) * row_bytes], row_bytes) == 0)
+    --y1;
   int x0 = w, x1 = 0;
   const auto* a = reinterpret_cast<const uint32_t*>(before.pixels.data());
   const auto* b = reinterpret_cast<const uint32_t*>(after.pixels.data());
@@ -44,7 +48,8 @@ static void FastPngCompression() { stbi_write_png_compression_level = 4; }
 void WritePng(const std::string& path, const RgbaImage& image) {
   FastPngCompression();
   if (image.width <= 0 || image.height <= 0) throw std::runtime_error(path + ": empty image");
-  if (!stbi_write_png(path.c_str(), image.width, image.height, 4, image.pixels.data(), image.width * 4)) {
+  if (!stbi_write_png(path.c_str(), image.width, image.height, 4, image.pixels.data(),
+                      image.width * 4)) {
     throw std::runtime_error(path + ": cannot write PNG");
   }
 }
@@ -56,7 +61,8 @@ static void AppendBytes(void* context, void* data, int size) {
 std::string EncodePng(const RgbaImage& image) {
   FastPngCompression();
   std::string out;
-  stbi_write_png_to_func(AppendBytes, &out, image.width, image.height, 4, image.pixels.data(), image.width * 4);
+  stbi_write_png_to_func(AppendBytes, &out, image.width, image.height, 4, image.pixels.data(),
+                         image.width * 4);
   return out;
 }
 
@@ -83,7 +89,8 @@ ImageDiff CompareImages(const RgbaImage& a, const RgbaImage& b, int channel_tole
   const size_t n = static_cast<size_t>(a.width) * a.height;
   for (size_t i = 0; i < n; ++i) {
     int m = 0;
-    for (int c = 0; c < 4; ++c) m = std::max(m, std::abs(int(a.pixels[i * 4 + c]) - int(b.pixels[i * 4 + c])));
+    for (int c = 0; c < 4; ++c)
+      m = std::max(m, std::abs(int(a.pixels[i * 4 + c]) - int(b.pixels[i * 4 + c])));
     d.max_channel_difference = std::max(d.max_channel_difference, m);
     if (m > channel_tolerance) ++differing;
   }

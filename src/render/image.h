@@ -13,7 +13,9 @@ struct RgbaImage {
   int height = 0;
   std::vector<uint8_t> pixels;  // width * height * 4
 
-  const uint8_t* At(int x, int y) const { return &pixels[(static_cast<size_t>(y) * width + x) * 4]; }
+  const uint8_t* At(int x, int y) const {
+    return &pixels[(static_cast<size_t>(y) * width + x) * 4];
+  }
   uint8_t* At(int x, int y) { return &pixels[(static_cast<size_t>(y) * width + x) * 4]; }
 };
 

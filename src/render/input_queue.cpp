@@ -111,31 +111,56 @@ Key KeyFromKeysym(uint32_t keysym) {
     return static_cast<Key>(static_cast<int>(Key::kF1) + static_cast<int>(keysym - 0xffbe));
   }
   switch (keysym) {
-    case 0x20: return Key::kSpace;
-    case 0xff09: return Key::kTab;
-    case 0xff51: return Key::kLeft;
-    case 0xff52: return Key::kUp;
-    case 0xff53: return Key::kRight;
-    case 0xff54: return Key::kDown;
-    case 0xff55: return Key::kPageUp;
-    case 0xff56: return Key::kPageDown;
-    case 0xff50: return Key::kHome;
-    case 0xff57: return Key::kEnd;
-    case 0xff63: return Key::kInsert;
-    case 0xffff: return Key::kDelete;
-    case 0xff08: return Key::kBackspace;
-    case 0xff0d: return Key::kEnter;
-    case 0xff1b: return Key::kEscape;
-    case 0xff8d: return Key::kKeypadEnter;
-    case 0xffe3: return Key::kLeftCtrl;
-    case 0xffe4: return Key::kRightCtrl;
-    case 0xffe1: return Key::kLeftShift;
-    case 0xffe2: return Key::kRightShift;
-    case 0xffe9: return Key::kLeftAlt;
-    case 0xffea: return Key::kRightAlt;
-    case 0xffeb: return Key::kLeftSuper;
-    case 0xffec: return Key::kRightSuper;
-    default: return Key::kNone;
+    case 0x20:
+      return Key::kSpace;
+    case 0xff09:
+      return Key::kTab;
+    case 0xff51:
+      return Key::kLeft;
+    case 0xff52:
+      return Key::kUp;
+    case 0xff53:
+      return Key::kRight;
+    case 0xff54:
+      return Key::kDown;
+    case 0xff55:
+      return Key::kPageUp;
+    case 0xff56:
+      return Key::kPageDown;
+    case 0xff50:
+      return Key::kHome;
+    case 0xff57:
+      return Key::kEnd;
+    case 0xff63:
+      return Key::kInsert;
+    case 0xffff:
+      return Key::kDelete;
+    case 0xff08:
+      return Key::kBackspace;
+    case 0xff0d:
+      return Key::kEnter;
+    case 0xff1b:
+      return Key::kEscape;
+    case 0xff8d:
+      return Key::kKeypadEnter;
+    case 0xffe3:
+      return Key::kLeftCtrl;
+    case 0xffe4:
+      return Key::kRightCtrl;
+    case 0xffe1:
+      return Key::kLeftShift;
+    case 0xffe2:
+      return Key::kRightShift;
+    case 0xffe9:
+      return Key::kLeftAlt;
+    case 0xffea:
+      return Key::kRightAlt;
+    case 0xffeb:
+      return Key::kLeftSuper;
+    case 0xffec:
+      return Key::kRightSuper;
+    default:
+      return Key::kNone;
   }
 }
 

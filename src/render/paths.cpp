@@ -18,7 +18,8 @@ static std::string ExecutableDir() {
 
 std::vector<std::string> DataDirCandidates(const std::string& subdir, const char* env_var) {
   std::vector<std::string> dirs;
-  if (const char* env = env_var ? std::getenv(env_var) : nullptr; env && *env) dirs.emplace_back(env);
+  if (const char* env = env_var ? std::getenv(env_var) : nullptr; env && *env)
+    dirs.emplace_back(env);
   dirs.push_back(std::string(QSCOPE_SOURCE_DIR) + "/" + subdir);
   const std::string exe = ExecutableDir();
   dirs.push_back(exe + "/" + subdir);

@@ -12,8 +12,8 @@ void DrawDemo(DemoState& state) {
   ImGui::SetNextWindowPos(ImVec2(0, 0));
   ImGui::SetNextWindowSize(io.DisplaySize);
   ImGui::Begin("qscope serve demo", nullptr,
-               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
-                   ImGuiWindowFlags_NoBringToFrontOnFocus);
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
+                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus);
   ImGui::Text("qscope serve --demo: %.0fx%.0f, clicks %d, value %.3f", w, h, state.clicks.load(),
               state.value.load());
   const float fh = ImGui::GetFrameHeight();
@@ -40,7 +40,8 @@ void DrawDemo(DemoState& state) {
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 a(0.10f * w, 0.65f * h), b(0.90f * w, 0.75f * h);
   dl->AddRectFilled(a, b, IM_COL32(220, 220, 220, 255));
-  dl->AddRectFilled(a, ImVec2(a.x + (b.x - a.x) * state.value.load(), b.y), IM_COL32(40, 110, 200, 255));
+  dl->AddRectFilled(a, ImVec2(a.x + (b.x - a.x) * state.value.load(), b.y),
+                    IM_COL32(40, 110, 200, 255));
   ImGui::End();
 }
 

@@ -13,10 +13,10 @@ namespace qscope::serve {
 
 // State of the demo, readable from any thread (tests check what a click did).
 struct DemoState {
-  std::atomic<int> clicks{0};         // button presses seen
-  std::atomic<float> value{0.25f};    // slider value in [0, 1]
-  std::atomic<int> text_chars{0};     // characters typed into the text field
-  char text[64] = {};                 // the text field (render thread only)
+  std::atomic<int> clicks{0};       // button presses seen
+  std::atomic<float> value{0.25f};  // slider value in [0, 1]
+  std::atomic<int> text_chars{0};   // characters typed into the text field
+  char text[64] = {};               // the text field (render thread only)
 };
 
 // Draw callback of the demo (a single undecorated window over the whole image).

@@ -124,8 +124,8 @@ struct RemoteDisplay::Impl {
 
   // ---- client callbacks: run on LibVNCServer's client threads -----------------------------
   struct ClientState {
-    int buttons = 0;        // last RFB button mask
-    int x = -1, y = -1;     // last pointer position pushed
+    int buttons = 0;     // last RFB button mask
+    int x = -1, y = -1;  // last pointer position pushed
     bool ctrl = false, alt = false, super = false;
     bool thread_started = false;  // rfbStartOnHoldClient ran: the client has its own input thread
   };
@@ -155,7 +155,8 @@ struct RemoteDisplay::Impl {
       // LibVNCServer 0.9.14 neither joins nor detaches a client's input thread (only its own
       // rfbShutdownServer would): every finished viewer would leave its stack behind (~13 kB
       // RSS per connection, seen in the soak test). This hook runs at the end of that thread.
-      if (st->thread_started && pthread_equal(pthread_self(), cl->client_thread)) pthread_detach(pthread_self());
+      if (st->thread_started && pthread_equal(pthread_self(), cl->client_thread))
+        pthread_detach(pthread_self());
       delete st;
       cl->clientData = nullptr;
       self->Wake();
@@ -208,10 +209,20 @@ struct RemoteDisplay::Impl {
     }
     const render::Key key = render::KeyFromKeysym(keysym);
     switch (key) {
-      case render::Key::kLeftCtrl: case render::Key::kRightCtrl: st->ctrl = down; break;
-      case render::Key::kLeftAlt: case render::Key::kRightAlt: st->alt = down; break;
-      case render::Key::kLeftSuper: case render::Key::kRightSuper: st->super = down; break;
-      default: break;
+      case render::Key::kLeftCtrl:
+      case render::Key::kRightCtrl:
+        st->ctrl = down;
+        break;
+      case render::Key::kLeftAlt:
+      case render::Key::kRightAlt:
+        st->alt = down;
+        break;
+      case render::Key::kLeftSuper:
+      case render::Key::kRightSuper:
+        st->super = down;
+        break;
+      default:
+        break;
     }
     if (key != render::Key::kNone) self->Push(InputEvent::KeyChange(key, down));
     if (down && !st->ctrl && !st->alt && !st->super) {
@@ -220,14 +231,15 @@ struct RemoteDisplay::Impl {
     self->Wake();
   }
 
-  static int OnSetDesktopSize(int width, int height, int /*num_screens*/, rfbExtDesktopScreen* /*screens*/,
-                              rfbClientPtr cl) {
+  static int OnSetDesktopSize(int width, int height, int /*num_screens*/,
+                              rfbExtDesktopScreen* /*screens*/, rfbClientPtr cl) {
     Impl* self = Of(cl);
     if (cl->viewOnly) {
       ++self->input_dropped;
       return rfbExtDesktopSize_ResizeProhibited;
     }
-    if (width < 64 || height < 64 || width > 8192 || height > 8192) return rfbExtDesktopSize_InvalidScreenLayout;
+    if (width < 64 || height < 64 || width > 8192 || height > 8192)
+      return rfbExtDesktopSize_InvalidScreenLayout;
     {
       std::lock_guard<std::mutex> lock(self->resize_mutex);
       self->resize_w = width;
@@ -333,7 +345,8 @@ struct RemoteDisplay::Impl {
   }
 };
 
-RemoteDisplay::RemoteDisplay(const ServeOptions& options, ServeApp app) : impl_(std::make_unique<Impl>()) {
+RemoteDisplay::RemoteDisplay(const ServeOptions& options, ServeApp app)
+    : impl_(std::make_unique<Impl>()) {
   Impl& d = *impl_;
   if (!app.draw) throw std::invalid_argument("RemoteDisplay: ServeApp::draw is empty");
   d.options = options;
@@ -363,15 +376,18 @@ RemoteDisplay::RemoteDisplay(const ServeOptions& options, ServeApp app) : impl_(
   s->screenData = &d;
   s->frameBuffer = reinterpret_cast<char*>(d.fb.data());
   s->desktopName = d.desktop_name.c_str();
-  s->alwaysShared = TRUE;          // one shared session: a new viewer never kicks the others
-  s->port = 0;                     // we listen ourselves (see AcceptLoop)
+  s->alwaysShared = TRUE;  // one shared session: a new viewer never kicks the others
+  s->port = 0;             // we listen ourselves (see AcceptLoop)
   s->ipv6port = 0;
   s->autoPort = FALSE;
   s->httpPort = 0;
   s->httpDir = nullptr;
-  s->deferUpdateTime = 1;          // ms; latency first (damage is already coalesced per frame), but not 0: the output thread polls with usleep(deferUpdateTime) during the handshake
-  s->deferPtrUpdateTime = 0;       // deliver every pointer event (the threaded loop never flushes deferred ones)
-  s->backgroundLoop = TRUE;        // client threads; rfbStartOnHoldClient needs it
+  s->deferUpdateTime =
+      1;  // ms; latency first (damage is already coalesced per frame), but not 0: the output thread
+          // polls with usleep(deferUpdateTime) during the handshake
+  s->deferPtrUpdateTime =
+      0;  // deliver every pointer event (the threaded loop never flushes deferred ones)
+  s->backgroundLoop = TRUE;  // client threads; rfbStartOnHoldClient needs it
   s->newClientHook = Impl::OnNewClient;
   s->ptrAddEvent = Impl::OnPointer;
   s->kbdAddEvent = Impl::OnKey;
@@ -393,7 +409,8 @@ RemoteDisplay::RemoteDisplay(const ServeOptions& options, ServeApp app) : impl_(
   if (!d.passwords.full.empty() || !d.passwords.view_only.empty()) {
     if (!d.passwords.full.empty()) d.password_list.push_back(strdup(d.passwords.full.c_str()));
     s->authPasswdFirstViewOnly = static_cast<int>(d.password_list.size());
-    if (!d.passwords.view_only.empty()) d.password_list.push_back(strdup(d.passwords.view_only.c_str()));
+    if (!d.passwords.view_only.empty())
+      d.password_list.push_back(strdup(d.passwords.view_only.c_str()));
     d.password_list.push_back(nullptr);
     s->authPasswdData = d.password_list.data();
     s->passwordCheck = rfbCheckPasswordByList;
@@ -408,7 +425,8 @@ RemoteDisplay::RemoteDisplay(const ServeOptions& options, ServeApp app) : impl_(
   }
   d.host_for_url = host.find(':') != std::string::npos ? "[" + host + "]" : host;
   if (options.web_port >= 0) {
-    const std::string root = options.web_root.empty() ? std::string(QSCOPE_NOVNC_DIR) : options.web_root;
+    const std::string root =
+        options.web_root.empty() ? std::string(QSCOPE_NOVNC_DIR) : options.web_root;
     if (access((root + "/vnc.html").c_str(), R_OK) != 0) {
       throw std::runtime_error("noVNC not found: " + root + "/vnc.html (apt install novnc)");
     }
@@ -429,7 +447,8 @@ RemoteDisplay::~RemoteDisplay() {
     bool all_gone;
     {
       std::unique_lock<std::mutex> lock(d.clients_mutex);
-      all_gone = d.clients_cv.wait_for(lock, std::chrono::seconds(5), [&] { return d.clients_connected.load() == 0; });
+      all_gone = d.clients_cv.wait_for(lock, std::chrono::seconds(5),
+                                       [&] { return d.clients_connected.load() == 0; });
     }
     // a client thread that did not finish still points into the screen: leak rather than crash
     if (all_gone) {
@@ -497,7 +516,8 @@ void RemoteDisplay::Run() {
       // idle: sleep until a client callback wakes us (input, resize, stop); the timeout only
       // re-checks the app's busy() now and then
       std::unique_lock<std::mutex> lock(d.wake_mutex);
-      d.wake_cv.wait_for(lock, std::chrono::milliseconds(100), [&] { return d.woken || d.stop.load(); });
+      d.wake_cv.wait_for(lock, std::chrono::milliseconds(100),
+                         [&] { return d.woken || d.stop.load(); });
       d.woken = false;
       continue;
     }
@@ -534,7 +554,8 @@ void RemoteDisplay::Run() {
   while (rfbClientPtr cl = rfbClientIteratorNext(it)) rfbCloseClient(cl);
   rfbReleaseClientIterator(it);
   std::unique_lock<std::mutex> lock(d.clients_mutex);
-  d.clients_cv.wait_for(lock, std::chrono::seconds(5), [&] { return d.clients_connected.load() == 0; });
+  d.clients_cv.wait_for(lock, std::chrono::seconds(5),
+                        [&] { return d.clients_connected.load() == 0; });
 }
 
 int RemoteDisplay::web_port() const { return impl_->http ? impl_->http->port() : -1; }
@@ -542,11 +563,14 @@ int RemoteDisplay::web_port() const { return impl_->http ? impl_->http->port() :
 std::string RemoteDisplay::Url() const {
   const Impl& d = *impl_;
   if (!d.http) return "";
-  return "http://" + d.host_for_url + ":" + std::to_string(d.http->port()) + "/vnc.html?host=" + d.host_for_url +
-         "&port=" + std::to_string(port_) + "&autoconnect=1&resize=remote&reconnect=1";
+  return "http://" + d.host_for_url + ":" + std::to_string(d.http->port()) +
+         "/vnc.html?host=" + d.host_for_url + "&port=" + std::to_string(port_) +
+         "&autoconnect=1&resize=remote&reconnect=1";
 }
 
-std::string RemoteDisplay::VncAddress() const { return impl_->host_for_url + ":" + std::to_string(port_); }
+std::string RemoteDisplay::VncAddress() const {
+  return impl_->host_for_url + ":" + std::to_string(port_);
+}
 
 RemoteDisplayStats RemoteDisplay::stats() const {
   const Impl& d = *impl_;

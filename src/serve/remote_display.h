@@ -31,16 +31,16 @@ namespace qscope::serve {
 
 // Counters for tests and the benchmark (all cumulative since start).
 struct RemoteDisplayStats {
-  long frames_rendered = 0;      // ImGui frames run
-  long updates_marked = 0;       // captures that changed pixels (rectangles marked modified)
-  long clients_accepted = 0;     // connections handed to LibVNCServer
-  int clients_connected = 0;     // clients alive now
-  long input_events = 0;         // events pushed into the input queue
+  long frames_rendered = 0;          // ImGui frames run
+  long updates_marked = 0;           // captures that changed pixels (rectangles marked modified)
+  long clients_accepted = 0;         // connections handed to LibVNCServer
+  int clients_connected = 0;         // clients alive now
+  long input_events = 0;             // events pushed into the input queue
   long input_dropped_view_only = 0;  // pointer/key/resize events dropped from view-only clients
-  long resizes = 0;              // framebuffer size changes
-  double render_ms = 0;          // total time in FrameDriver::Frame (ImGui + llvmpipe)
-  double capture_ms = 0;         // total time in Capture + copying the changed rectangle
-  int width = 0, height = 0;     // current framebuffer size
+  long resizes = 0;                  // framebuffer size changes
+  double render_ms = 0;              // total time in FrameDriver::Frame (ImGui + llvmpipe)
+  double capture_ms = 0;             // total time in Capture + copying the changed rectangle
+  int width = 0, height = 0;         // current framebuffer size
 };
 
 class RemoteDisplay {
@@ -61,9 +61,9 @@ class RemoteDisplay {
   bool Ready() const { return ready_.load(); }
 
   int port() const { return port_; }
-  int web_port() const;                 // -1 without the web server
-  std::string Url() const;              // the noVNC URL that opens a working session
-  std::string VncAddress() const;       // host:port for plain VNC clients
+  int web_port() const;            // -1 without the web server
+  std::string Url() const;         // the noVNC URL that opens a working session
+  std::string VncAddress() const;  // host:port for plain VNC clients
   const std::string& warnings() const { return warnings_; }  // lines to print at start
 
   RemoteDisplayStats stats() const;

@@ -9,8 +9,8 @@ namespace qscope::serve {
 
 // Handed to ServeApp::init on the render thread once the GL context and fonts exist.
 struct ServeContext {
-  void* title_font = nullptr;    // ImFont* of the frame driver's title font
-  std::function<void()> wake;    // thread-safe: "a background result is ready, render frames"
+  void* title_font = nullptr;  // ImFont* of the frame driver's title font
+  std::function<void()> wake;  // thread-safe: "a background result is ready, render frames"
 };
 
 struct ServeApp {

@@ -20,7 +20,8 @@ bool IsLoopbackAddress(const std::string& address) {
 void ParseSize(const std::string& flag, const std::string& text, int* width, int* height) {
   static const std::regex kSize("([0-9]{1,5})[xX]([0-9]{1,5})");
   std::smatch m;
-  if (!std::regex_match(text, m, kSize)) throw ServeOptionError(flag, text, "expected WxH, e.g. 1600x1000");
+  if (!std::regex_match(text, m, kSize))
+    throw ServeOptionError(flag, text, "expected WxH, e.g. 1600x1000");
   const int w = std::stoi(m[1]), h = std::stoi(m[2]);
   if (w < 64 || h < 64 || w > 8192 || h > 8192) {
     throw ServeOptionError(flag, text, "each side must be in 64..8192 pixels");
@@ -44,7 +45,8 @@ ServePasswords ValidateServeOptions(const ServeOptions& o, std::string* warnings
     if (warnings) *warnings += line + "\n";
   };
   if (o.port < 0 || o.port > 65535) {
-    throw ServeOptionError("--port", std::to_string(o.port), "must be in 0..65535 (0 = any free port)");
+    throw ServeOptionError("--port", std::to_string(o.port),
+                           "must be in 0..65535 (0 = any free port)");
   }
   if (o.web_port < -1 || o.web_port > 65535) {
     throw ServeOptionError("--web-port", std::to_string(o.web_port),
@@ -64,7 +66,8 @@ ServePasswords ValidateServeOptions(const ServeOptions& o, std::string* warnings
   in6_addr v6{};
   if (o.listen != "localhost" && inet_pton(AF_INET, o.listen.c_str(), &v4) != 1 &&
       inet_pton(AF_INET6, o.listen.c_str(), &v6) != 1) {
-    throw ServeOptionError("--listen", o.listen, "expected a numeric IPv4/IPv6 address or localhost");
+    throw ServeOptionError("--listen", o.listen,
+                           "expected a numeric IPv4/IPv6 address or localhost");
   }
   ServePasswords p;
   if (!o.password_file.empty()) p.full = ReadPasswordFile("--password-file", o.password_file);
@@ -77,27 +80,34 @@ ServePasswords ValidateServeOptions(const ServeOptions& o, std::string* warnings
     throw ServeOptionError("--view-only-password-file", o.view_only_password_file,
                            "must differ from the full password in its first 8 characters");
   }
-  for (const auto& [flag, path, pw] : {std::tuple{"--password-file", o.password_file, p.full},
-                                       std::tuple{"--view-only-password-file", o.view_only_password_file, p.view_only}}) {
+  for (const auto& [flag, path, pw] :
+       {std::tuple{"--password-file", o.password_file, p.full},
+        std::tuple{"--view-only-password-file", o.view_only_password_file, p.view_only}}) {
     if (pw.empty()) continue;
-    if (pw.size() > 8) warn(std::string("warning: ") + flag + ": VNC authentication uses only the first 8 characters");
-    struct stat st{};
+    if (pw.size() > 8)
+      warn(std::string("warning: ") + flag +
+           ": VNC authentication uses only the first 8 characters");
+    struct stat st {};
     if (stat(path.c_str(), &st) == 0 && (st.st_mode & (S_IRGRP | S_IROTH))) {
-      warn(std::string("warning: ") + flag + " " + path + " is readable by other users (chmod 600 it)");
+      warn(std::string("warning: ") + flag + " " + path +
+           " is readable by other users (chmod 600 it)");
     }
   }
   const bool loopback = IsLoopbackAddress(o.listen);
   const bool has_password = !p.full.empty() || !p.view_only.empty();
   if (!loopback && !has_password && !o.insecure) {
-    throw ServeOptionError("--listen", o.listen,
-                           "non-loopback address without --password-file; reach the server through an "
-                           "SSH tunnel instead, or add --insecure to serve it unprotected");
+    throw ServeOptionError(
+        "--listen", o.listen,
+        "non-loopback address without --password-file; reach the server through an "
+        "SSH tunnel instead, or add --insecure to serve it unprotected");
   }
   if (!loopback && !has_password) {
     warn("warning: --insecure: anyone who can reach " + o.listen +
          " can control this session (no password, no encryption, WebSocket Origin not checked)");
   } else if (!loopback) {
-    warn("warning: VNC traffic is not encrypted and the password check is weak (DES); prefer an SSH tunnel");
+    warn(
+        "warning: VNC traffic is not encrypted and the password check is weak (DES); prefer an SSH "
+        "tunnel");
   }
   return p;
 }

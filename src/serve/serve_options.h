@@ -11,7 +11,10 @@ namespace qscope::serve {
 class ServeOptionError : public std::runtime_error {
  public:
   ServeOptionError(const std::string& flag, const std::string& value, const std::string& why)
-      : std::runtime_error(flag + " " + value + ": " + why), flag_(flag), value_(value), why_(why) {}
+      : std::runtime_error(flag + " " + value + ": " + why),
+        flag_(flag),
+        value_(value),
+        why_(why) {}
   const std::string& flag() const { return flag_; }
   const std::string& value() const { return value_; }
   const std::string& why() const { return why_; }
@@ -21,18 +24,18 @@ class ServeOptionError : public std::runtime_error {
 };
 
 struct ServeOptions {
-  std::string listen = "127.0.0.1";   // numeric IPv4/IPv6 address or "localhost"
-  int port = 5900;                    // RFB + WebSocket port; 0 = any free port
-  int web_port = 6080;                // noVNC static files; 0 = any free port, -1 = none
-  std::string password_file;          // full-control password (first line of the file)
+  std::string listen = "127.0.0.1";     // numeric IPv4/IPv6 address or "localhost"
+  int port = 5900;                      // RFB + WebSocket port; 0 = any free port
+  int web_port = 6080;                  // noVNC static files; 0 = any free port, -1 = none
+  std::string password_file;            // full-control password (first line of the file)
   std::string view_only_password_file;  // view-only password (first line)
-  int width = 1600;                   // initial framebuffer size in pixels
+  int width = 1600;                     // initial framebuffer size in pixels
   int height = 1000;
-  bool insecure = false;              // allow a non-loopback address without a password
-  std::string web_root;               // noVNC directory; empty = /usr/share/novnc
-  double max_fps = 60;                // frame rate cap while busy or settling (input is never delayed)
-  int max_clients = 32;               // further connections are refused
-  bool verbose = false;               // LibVNCServer's own log on stderr
+  bool insecure = false;  // allow a non-loopback address without a password
+  std::string web_root;   // noVNC directory; empty = /usr/share/novnc
+  double max_fps = 60;    // frame rate cap while busy or settling (input is never delayed)
+  int max_clients = 32;   // further connections are refused
+  bool verbose = false;   // LibVNCServer's own log on stderr
 };
 
 // Passwords read from the option files (empty when not given).

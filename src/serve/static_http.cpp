@@ -1,5 +1,4 @@
 #include "serve/static_http.h"
-#include "serve/tcp_listen.h"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -17,11 +16,13 @@
 #include <stdexcept>
 #include <vector>
 
+#include "serve/tcp_listen.h"
+
 namespace qscope::serve {
 namespace {
 
-constexpr int kMaxConnections = 64;        // more are answered 503 and closed
-constexpr int kRequestTimeoutMs = 5000;    // a silent or slow client is dropped after this
+constexpr int kMaxConnections = 64;      // more are answered 503 and closed
+constexpr int kRequestTimeoutMs = 5000;  // a silent or slow client is dropped after this
 constexpr size_t kMaxRequestBytes = 16384;
 
 const char* ContentType(const std::string& path) {
@@ -58,8 +59,11 @@ void SendStatus(int fd, int code, const char* reason, const std::string& extra_h
   std::ostringstream body;
   body << code << " " << reason << "\n";
   std::ostringstream head;
-  head << "HTTP/1.1 " << code << " " << reason << "\r\nContent-Type: text/plain\r\nContent-Length: "
-       << body.str().size() << "\r\nConnection: close\r\n" << extra_headers << "\r\n" << body.str();
+  head << "HTTP/1.1 " << code << " " << reason
+       << "\r\nContent-Type: text/plain\r\nContent-Length: " << body.str().size()
+       << "\r\nConnection: close\r\n"
+       << extra_headers << "\r\n"
+       << body.str();
   const std::string s = head.str();
   SendAll(fd, s.data(), s.size());
 }
@@ -150,18 +154,21 @@ void StaticHttpServer::AcceptLoop() {
 void StaticHttpServer::Serve(int fd) {
   // read the request head (up to the blank line), bounded in size and time
   std::string request;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(kRequestTimeoutMs);
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(kRequestTimeoutMs);
   char buf[4096];
   while (request.find("\r\n\r\n") == std::string::npos) {
     const int left = static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
-                                          deadline - std::chrono::steady_clock::now()).count());
+                                          deadline - std::chrono::steady_clock::now())
+                                          .count());
     if (left <= 0 || stop_) return;
     pollfd p{fd, POLLIN, 0};
     if (poll(&p, 1, left) <= 0) return;
     const ssize_t n = recv(fd, buf, sizeof buf, 0);
     if (n <= 0) return;
     request.append(buf, static_cast<size_t>(n));
-    if (request.size() > kMaxRequestBytes) return SendStatus(fd, 431, "Request Header Fields Too Large");
+    if (request.size() > kMaxRequestBytes)
+      return SendStatus(fd, 431, "Request Header Fields Too Large");
   }
   std::istringstream line(request.substr(0, request.find("\r\n")));
   std::string method, target, version;
@@ -169,10 +176,12 @@ void StaticHttpServer::Serve(int fd) {
   if (version.rfind("HTTP/", 0) != 0 || target.empty() || target[0] != '/') {
     return SendStatus(fd, 400, "Bad Request");
   }
-  if (method != "GET" && method != "HEAD") return SendStatus(fd, 405, "Method Not Allowed", "Allow: GET, HEAD\r\n");
+  if (method != "GET" && method != "HEAD")
+    return SendStatus(fd, 405, "Method Not Allowed", "Allow: GET, HEAD\r\n");
   ++requests_;
   std::string path;
-  if (!UrlDecode(target.substr(0, target.find_first_of("?#")), &path)) return SendStatus(fd, 400, "Bad Request");
+  if (!UrlDecode(target.substr(0, target.find_first_of("?#")), &path))
+    return SendStatus(fd, 400, "Bad Request");
   if (path == "/") {
     std::string redirect;
     {
@@ -188,13 +197,15 @@ void StaticHttpServer::Serve(int fd) {
     return SendStatus(fd, 404, "Not Found");
   }
   const std::string file = root_ + path;
-  struct stat st{};
+  struct stat st {};
   if (stat(file.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return SendStatus(fd, 404, "Not Found");
   std::ifstream in(file, std::ios::binary);
   if (!in) return SendStatus(fd, 404, "Not Found");
   std::ostringstream head;
-  head << "HTTP/1.1 200 OK\r\nContent-Type: " << ContentType(path) << "\r\nContent-Length: " << st.st_size
-       << "\r\nCache-Control: no-cache\r\nX-Content-Type-Options: nosniff\r\nConnection: close\r\n\r\n";
+  head << "HTTP/1.1 200 OK\r\nContent-Type: " << ContentType(path)
+       << "\r\nContent-Length: " << st.st_size
+       << "\r\nCache-Control: no-cache\r\nX-Content-Type-Options: nosniff\r\nConnection: "
+          "close\r\n\r\n";
   const std::string h = head.str();
   if (!SendAll(fd, h.data(), h.size()) || method == "HEAD") return;
   std::vector<char> chunk(65536);

@@ -28,7 +28,8 @@ int ListenTcp(const std::string& address, int port, int backlog, const std::stri
     const std::string err = std::strerror(errno);
     freeaddrinfo(res);
     if (fd >= 0) close(fd);
-    throw std::runtime_error(label + what + " on " + address + ":" + std::to_string(port) + ": " + err);
+    throw std::runtime_error(label + what + " on " + address + ":" + std::to_string(port) + ": " +
+                             err);
   }
   freeaddrinfo(res);
   return fd;

@@ -18,7 +18,8 @@ std::vector<double> Flatten(const std::vector<CartPoleState>& states) {
 
 std::vector<CartPoleState> Unflatten(const std::vector<double>& v) {
   std::vector<CartPoleState> states(v.size() / 4);
-  for (size_t i = 0; i < states.size(); ++i) states[i] = {v[4 * i], v[4 * i + 1], v[4 * i + 2], v[4 * i + 3]};
+  for (size_t i = 0; i < states.size(); ++i)
+    states[i] = {v[4 * i], v[4 * i + 1], v[4 * i + 2], v[4 * i + 3]};
   return states;
 }
 
@@ -71,7 +72,8 @@ TransitionDataset LoadDataset(const std::string& dir) {
   if (meta.value("format_version", -1) != kFormatVersion) {
     throw StoreError(meta_path + ": unsupported format_version");
   }
-  if (!meta.contains("size") || !meta["size"].is_number_integer() || meta["size"].get<int64_t>() <= 0) {
+  if (!meta.contains("size") || !meta["size"].is_number_integer() ||
+      meta["size"].get<int64_t>() <= 0) {
     throw StoreError(meta_path + ": \"size\" must be a positive integer");
   }
   const int64_t n = meta["size"].get<int64_t>();
@@ -86,7 +88,9 @@ TransitionDataset LoadDataset(const std::string& dir) {
   d.episode = ReadNpyChecked<int32_t>(dir + "/episodes.npy", {n});
   d.step = ReadNpyChecked<int32_t>(dir + "/steps.npy", {n});
   for (int64_t i = 0; i < n; ++i) {
-    if (d.action[i] > 1) throw StoreError(dir + "/actions.npy: action " + std::to_string(d.action[i]) + " at row " + std::to_string(i) + " is not 0 or 1");
+    if (d.action[i] > 1)
+      throw StoreError(dir + "/actions.npy: action " + std::to_string(d.action[i]) + " at row " +
+                       std::to_string(i) + " is not 0 or 1");
   }
   return d;
 }

@@ -10,11 +10,26 @@ namespace {
 
 template <typename T>
 const char* DtypeOf();
-template <> const char* DtypeOf<double>() { return "<f8"; }
-template <> const char* DtypeOf<float>() { return "<f4"; }
-template <> const char* DtypeOf<int32_t>() { return "<i4"; }
-template <> const char* DtypeOf<int64_t>() { return "<i8"; }
-template <> const char* DtypeOf<uint8_t>() { return "|u1"; }
+template <>
+const char* DtypeOf<double>() {
+  return "<f8";
+}
+template <>
+const char* DtypeOf<float>() {
+  return "<f4";
+}
+template <>
+const char* DtypeOf<int32_t>() {
+  return "<i4";
+}
+template <>
+const char* DtypeOf<int64_t>() {
+  return "<i8";
+}
+template <>
+const char* DtypeOf<uint8_t>() {
+  return "|u1";
+}
 
 std::string ShapeText(const std::vector<int64_t>& shape) {
   std::ostringstream s;
@@ -63,8 +78,8 @@ int NpyArray::ItemSize() const {
 }
 
 std::string EncodeNpy(const NpyArray& array) {
-  std::string header = "{'descr': '" + array.dtype + "', 'fortran_order': False, 'shape': " +
-                       ShapeText(array.shape) + ", }";
+  std::string header = "{'descr': '" + array.dtype +
+                       "', 'fortran_order': False, 'shape': " + ShapeText(array.shape) + ", }";
   // magic (6) + version (2) + header length (2) + header, padded with spaces to a multiple of
   // 64 and ended by a newline, as numpy writes it
   const size_t unpadded = 10 + header.size() + 1;
@@ -93,7 +108,8 @@ NpyArray DecodeNpy(const std::string& bytes, const std::string& name) {
   } else if (major == 2 || major == 3) {
     if (bytes.size() < 12) throw StoreError(name + ": truncated .npy header");
     header_len = 0;
-    for (int i = 0; i < 4; ++i) header_len |= static_cast<size_t>(static_cast<unsigned char>(bytes[8 + i])) << (8 * i);
+    for (int i = 0; i < 4; ++i)
+      header_len |= static_cast<size_t>(static_cast<unsigned char>(bytes[8 + i])) << (8 * i);
     offset = 12;
   } else {
     throw StoreError(name + ": unsupported .npy version " + std::to_string(major));
@@ -118,7 +134,8 @@ NpyArray DecodeNpy(const std::string& bytes, const std::string& name) {
     if (b == std::string::npos) continue;
     char* end = nullptr;
     const long long v = std::strtoll(tok.c_str() + b, &end, 10);
-    if (v < 0 || (end && *end != '\0' && *end != ' ')) throw StoreError(name + ": bad shape (" + shape + ")");
+    if (v < 0 || (end && *end != '\0' && *end != ' '))
+      throw StoreError(name + ": bad shape (" + shape + ")");
     a.shape.push_back(v);
   }
   const size_t need = static_cast<size_t>(a.NumElements()) * a.ItemSize();
@@ -175,9 +192,9 @@ std::vector<T> ReadNpyChecked(const std::string& path, const std::vector<int64_t
   return NpyValues<T>(a, path);
 }
 
-#define QSCOPE_NPY_INSTANTIATE(T)                                                          \
-  template NpyArray MakeNpy<T>(const std::vector<T>&, std::vector<int64_t>);               \
-  template std::vector<T> NpyValues<T>(const NpyArray&, const std::string&);               \
+#define QSCOPE_NPY_INSTANTIATE(T)                                                            \
+  template NpyArray MakeNpy<T>(const std::vector<T>&, std::vector<int64_t>);                 \
+  template std::vector<T> NpyValues<T>(const NpyArray&, const std::string&);                 \
   template std::vector<T> ReadNpyChecked<T>(const std::string&, const std::vector<int64_t>&, \
                                             std::vector<int64_t>*);
 QSCOPE_NPY_INSTANTIATE(double)

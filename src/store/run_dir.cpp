@@ -79,8 +79,11 @@ EvaluationSummary EvalFromJson(const json& parent, const std::string& file) {
 }
 
 json FitToJson(const FitRecord& f) {
-  return {{"epochs", f.epochs},     {"best_epoch", f.best_epoch}, {"best_val", f.best_val},
-          {"hit_cap", f.hit_cap},   {"fit_seed", f.fit_seed},
+  return {{"epochs", f.epochs},
+          {"best_epoch", f.best_epoch},
+          {"best_val", f.best_val},
+          {"hit_cap", f.hit_cap},
+          {"fit_seed", f.fit_seed},
           {"final_train_loss", f.train_curve.empty() ? 0.0 : f.train_curve.back()}};
 }
 
@@ -126,10 +129,9 @@ std::string Num(double v) {
 std::string MetricsRow(const FitRecord& f, const EvaluationSummary& e) {
   std::ostringstream o;
   o << f.epochs << ',' << f.best_epoch << ',' << (f.hit_cap ? 1 : 0) << ',' << Num(f.best_val)
-    << ',' << Num(f.train_curve.empty() ? 0.0 : f.train_curve.back()) << ','
-    << Num(e.mean_return) << ',' << Num(e.std_return) << ',' << Num(e.min_return) << ','
-    << Num(e.max_return) << ',' << Num(e.mean_length) << ',' << Num(e.fraction_full) << ','
-    << (e.successful ? 1 : 0);
+    << ',' << Num(f.train_curve.empty() ? 0.0 : f.train_curve.back()) << ',' << Num(e.mean_return)
+    << ',' << Num(e.std_return) << ',' << Num(e.min_return) << ',' << Num(e.max_return) << ','
+    << Num(e.mean_length) << ',' << Num(e.fraction_full) << ',' << (e.successful ? 1 : 0);
   return o.str();
 }
 
@@ -197,12 +199,14 @@ json ConfigJson(const RunConfig& c, bool with_versions) {
         {"validation_fraction", c.fit.validation_fraction},
         {"patience", c.fit.patience},
         {"max_epochs", c.fit.max_epochs}}},
-      {"eval", {{"episodes", c.eval_episodes}, {"max_steps", c.eval_max_steps}, {"seed", c.eval_seed}}},
+      {"eval",
+       {{"episodes", c.eval_episodes}, {"max_steps", c.eval_max_steps}, {"seed", c.eval_seed}}},
   };
   if (with_versions) {
     j["qscope_version"] = kVersion;
-    j["eigen_version"] = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
-                         "." + std::to_string(EIGEN_MINOR_VERSION);
+    j["eigen_version"] = std::to_string(EIGEN_WORLD_VERSION) + "." +
+                         std::to_string(EIGEN_MAJOR_VERSION) + "." +
+                         std::to_string(EIGEN_MINOR_VERSION);
     j["compiler"] = __VERSION__;
   }
   return j;
@@ -232,7 +236,8 @@ int WriteStudyCsv(const std::string& dir) {
   std::error_code ec;
   for (const auto& it : fs::directory_iterator(dir, ec)) {
     const std::string name = it.path().filename().string();
-    if (it.is_directory() && name.rfind("seed_", 0) == 0 && RunDirectory::Exists(it.path().string())) {
+    if (it.is_directory() && name.rfind("seed_", 0) == 0 &&
+        RunDirectory::Exists(it.path().string())) {
       runs.push_back(it.path().string());
     }
   }
@@ -244,8 +249,8 @@ int WriteStudyCsv(const std::string& dir) {
     int ok = 0;
     for (int i = 0; i < n; ++i) ok += run.ReadIteration(i, false).eval.successful ? 1 : 0;
     csv += std::to_string(run.config().seed) + "," + AlgorithmName(run.config().algorithm) + "," +
-           std::to_string(run.config().iterations) + "," + std::to_string(n) + "," + std::to_string(ok) +
-           "," + Share(ok, n) + "\n";
+           std::to_string(run.config().iterations) + "," + std::to_string(n) + "," +
+           std::to_string(ok) + "," + Share(ok, n) + "\n";
   }
   WriteFileAtomic(dir + "/study.csv", csv);
   return static_cast<int>(runs.size());
@@ -262,7 +267,8 @@ RunConfig ConfigFromJsonText(const std::string& text, const std::string& file) {
   CheckKind(j, "qscope-run", file);
   RunConfig c;
   const std::string algo = Field<std::string>(j, "algorithm", file);
-  if (!ParseAlgorithm(algo, &c.algorithm)) throw StoreError(file + ": unknown algorithm \"" + algo + "\"");
+  if (!ParseAlgorithm(algo, &c.algorithm))
+    throw StoreError(file + ": unknown algorithm \"" + algo + "\"");
   c.iterations = Field<int>(j, "iterations", file);
   c.seed = Field<uint64_t>(j, "seed", file);
   c.dataset_seed = Field<uint64_t>(j, "dataset_seed", file);
@@ -336,7 +342,8 @@ void RunDirectory::WriteIteration(const IterationRecord& r) const {
             {"iteration", r.iteration},
             {"fit", FitToJson(r.fit)},
             {"eval", EvalToJson(r.eval)},
-            {"seconds", {{"targets", r.seconds_targets}, {"fit", r.seconds_fit}, {"eval", r.seconds_eval}}}};
+            {"seconds",
+             {{"targets", r.seconds_targets}, {"fit", r.seconds_fit}, {"eval", r.seconds_eval}}}};
   // written last: its presence marks the iteration complete
   WriteFileAtomic(d + "/iteration.json", j.dump(2) + "\n");
 }
@@ -398,14 +405,20 @@ void RunDirectory::WriteModel(const TransitionModel& m, const std::vector<FitRes
       const int64_t e = static_cast<int64_t>(fits[k].train_curve.size());
       WriteNpy(d + "/" + prefix + "train_curve.npy", MakeNpy(fits[k].train_curve, {e}));
       WriteNpy(d + "/" + prefix + "val_curve.npy", MakeNpy(fits[k].val_curve, {e}));
-      nets.push_back({{"epochs", fits[k].epochs}, {"best_epoch", fits[k].best_epoch},
-                      {"best_val", fits[k].best_val}, {"hit_cap", fits[k].hit_cap}});
+      nets.push_back({{"epochs", fits[k].epochs},
+                      {"best_epoch", fits[k].best_epoch},
+                      {"best_val", fits[k].best_val},
+                      {"hit_cap", fits[k].hit_cap}});
     }
   }
-  WriteNpy(d + "/input_mean.npy", MakeNpy(std::vector<double>(m.input_mean.begin(), m.input_mean.end()), {5}));
-  WriteNpy(d + "/input_scale.npy", MakeNpy(std::vector<double>(m.input_scale.begin(), m.input_scale.end()), {5}));
-  WriteNpy(d + "/delta_mean.npy", MakeNpy(std::vector<double>(m.delta_mean.begin(), m.delta_mean.end()), {4}));
-  WriteNpy(d + "/delta_scale.npy", MakeNpy(std::vector<double>(m.delta_scale.begin(), m.delta_scale.end()), {4}));
+  WriteNpy(d + "/input_mean.npy",
+           MakeNpy(std::vector<double>(m.input_mean.begin(), m.input_mean.end()), {5}));
+  WriteNpy(d + "/input_scale.npy",
+           MakeNpy(std::vector<double>(m.input_scale.begin(), m.input_scale.end()), {5}));
+  WriteNpy(d + "/delta_mean.npy",
+           MakeNpy(std::vector<double>(m.delta_mean.begin(), m.delta_mean.end()), {4}));
+  WriteNpy(d + "/delta_scale.npy",
+           MakeNpy(std::vector<double>(m.delta_scale.begin(), m.delta_scale.end()), {4}));
   json j = {{"kind", "qscope-model"},
             {"format_version", kFormatVersion},
             {"description",
@@ -430,7 +443,8 @@ TransitionModel RunDirectory::ReadModel() const {
   copy("input_scale.npy", 5, m.input_scale.data());
   copy("delta_mean.npy", 4, m.delta_mean.data());
   copy("delta_scale.npy", 4, m.delta_scale.data());
-  if (!m.IsConsistent()) throw StoreError(d + "/model.json: model files are inconsistent (non-positive scales?)");
+  if (!m.IsConsistent())
+    throw StoreError(d + "/model.json: model files are inconsistent (non-positive scales?)");
   return m;
 }
 
@@ -442,12 +456,9 @@ void RunDirectory::WriteRetrain(const RetrainRecord& r) const {
   const std::string d = RetrainDir(r.iteration, r.seed_index);
   MakeDirectories(d);
   WriteFitFiles(d, r.fit);
-  json j = {{"kind", "qscope-retrain"},
-            {"format_version", kFormatVersion},
-            {"iteration", r.iteration},
-            {"seed_index", r.seed_index},
-            {"fit", FitToJson(r.fit)},
-            {"eval", EvalToJson(r.eval)},
+  json j = {{"kind", "qscope-retrain"}, {"format_version", kFormatVersion},
+            {"iteration", r.iteration}, {"seed_index", r.seed_index},
+            {"fit", FitToJson(r.fit)},  {"eval", EvalToJson(r.eval)},
             {"seconds", r.seconds}};
   WriteFileAtomic(d + "/retrain.json", j.dump(2) + "\n");
 }
@@ -486,7 +497,8 @@ std::vector<RetrainRecord> RunDirectory::ListRetrains() const {
       if (sname.rfind("seed_", 0) != 0) continue;
       const long j = std::strtol(sname.c_str() + 5, &end, 10);
       if (*end != '\0') continue;
-      if (PathExists(s.path().string() + "/retrain.json")) keys.push_back({static_cast<int>(iteration), static_cast<int>(j)});
+      if (PathExists(s.path().string() + "/retrain.json"))
+        keys.push_back({static_cast<int>(iteration), static_cast<int>(j)});
     }
   }
   std::sort(keys.begin(), keys.end());

@@ -28,17 +28,17 @@ namespace qscope {
 // Everything that determines a run's numbers (and nothing that does not, e.g. threads).
 struct RunConfig {
   Algorithm algorithm = Algorithm::kBsfRealDyn;
-  int iterations = 100;        // iterations 0 .. iterations - 1
-  uint64_t seed = 0;           // nets, splits, shuffles, model (see nfq.h seed helpers)
-  uint64_t dataset_seed = 0;   // the random-policy data set
-  int dataset_size = 20000;    // transitions
-  int horizon = 1000;          // K of the BSF rollouts
+  int iterations = 100;       // iterations 0 .. iterations - 1
+  uint64_t seed = 0;          // nets, splits, shuffles, model (see nfq.h seed helpers)
+  uint64_t dataset_seed = 0;  // the random-policy data set
+  int dataset_size = 20000;   // transitions
+  int horizon = 1000;         // K of the BSF rollouts
   double gamma = 0.99;
-  FitOptions fit;              // seed/cancel/progress fields are not part of the config
-  bool warm_start = false;     // start each fit from the previous net instead of re-initialising
+  FitOptions fit;           // seed/cancel/progress fields are not part of the config
+  bool warm_start = false;  // start each fit from the previous net instead of re-initialising
   int eval_episodes = 1000;
   int eval_max_steps = 5000;
-  uint64_t eval_seed = 0;      // the same 1,000 start states for every iteration
+  uint64_t eval_seed = 0;  // the same 1,000 start states for every iteration
 };
 
 // The outcome of one fit: the net and how it got there.
@@ -108,7 +108,8 @@ class RunDirectory {
   std::string RetrainDir(int iteration, int seed_index) const;
 
  private:
-  RunDirectory(std::string dir, RunConfig config) : dir_(std::move(dir)), config_(std::move(config)) {}
+  RunDirectory(std::string dir, RunConfig config)
+      : dir_(std::move(dir)), config_(std::move(config)) {}
   std::string dir_;
   RunConfig config_;
 };

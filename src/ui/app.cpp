@@ -53,8 +53,10 @@ void App::LoadScene(const nlohmann::json& scene, const std::string& file) {
     p.Read("title_bar", &slot.title_bar);
     if (p.Has("rect")) {
       const JsonIn r = p["rect"];
-      if (!r.value().is_array() || r.value().size() != 4) r.Fail("[x, y, w, h] as fractions of the image");
-      slot.rect = {r.At(0).NumberIn(0, 1), r.At(1).NumberIn(0, 1), r.At(2).NumberIn(0, 1), r.At(3).NumberIn(0, 1)};
+      if (!r.value().is_array() || r.value().size() != 4)
+        r.Fail("[x, y, w, h] as fractions of the image");
+      slot.rect = {r.At(0).NumberIn(0, 1), r.At(1).NumberIn(0, 1), r.At(2).NumberIn(0, 1),
+                   r.At(3).NumberIn(0, 1)};
     }
     if (p.Has("state")) {
       const JsonIn st = p["state"];
@@ -90,9 +92,11 @@ void App::Draw(PanelContext ctx) {
   const float W = io.DisplaySize.x, H = io.DisplaySize.y;
   for (PanelSlot& s : state_.panels) {
     // placed from the scene on the first frame and after a resize; later moves are kept
-    ImGui::SetNextWindowPos(ImVec2(std::round(static_cast<float>(s.rect.x) * W), std::round(static_cast<float>(s.rect.y) * H)),
+    ImGui::SetNextWindowPos(ImVec2(std::round(static_cast<float>(s.rect.x) * W),
+                                   std::round(static_cast<float>(s.rect.y) * H)),
                             s.place ? ImGuiCond_Always : ImGuiCond_Appearing);
-    ImGui::SetNextWindowSize(ImVec2(std::round(static_cast<float>(s.rect.w) * W), std::round(static_cast<float>(s.rect.h) * H)),
+    ImGui::SetNextWindowSize(ImVec2(std::round(static_cast<float>(s.rect.w) * W),
+                                    std::round(static_cast<float>(s.rect.h) * H)),
                              s.place ? ImGuiCond_Always : ImGuiCond_Appearing);
     ImGuiWindowFlags flags = ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoScrollWithMouse |
                              ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoScrollbar;
@@ -104,8 +108,8 @@ void App::Draw(PanelContext ctx) {
       const PanelRect r{p.x / W, p.y / H, z.x / W, z.y / H};
       // keep the scene's numbers unless the window really moved (avoids float drift)
       auto px = [](double f, float total) { return std::lround(f * total); };
-      if (px(r.x, W) != px(s.rect.x, W) || px(r.y, H) != px(s.rect.y, H) || px(r.w, W) != px(s.rect.w, W) ||
-          px(r.h, H) != px(s.rect.h, H)) {
+      if (px(r.x, W) != px(s.rect.x, W) || px(r.y, H) != px(s.rect.y, H) ||
+          px(r.w, W) != px(s.rect.w, W) || px(r.h, H) != px(s.rect.h, H)) {
         s.rect = r;
       }
     }

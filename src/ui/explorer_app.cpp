@@ -17,15 +17,20 @@ namespace {
 // and the magnifier on the left, policy, cart-pole and 2-D map on the right.
 nlohmann::json DefaultPanels(bool with_retrain) {
   auto panel = [](const char* type, const char* title, double x, double y, double w, double h) {
-    return nlohmann::json{{"type", type}, {"id", type}, {"title", title}, {"rect", {x, y, w, h}},
+    return nlohmann::json{{"type", type},
+                          {"id", type},
+                          {"title", title},
+                          {"rect", {x, y, w, h}},
                           {"state", nlohmann::json::object()}};
   };
   nlohmann::json p = nlohmann::json::array();
   if (with_retrain) {
-    p.push_back(panel("explorer_performance", "Policy performance per iteration", 0, 0, 0.38, 0.30));
+    p.push_back(
+        panel("explorer_performance", "Policy performance per iteration", 0, 0, 0.38, 0.30));
     p.push_back(panel("explorer_retrain", "Retraining on saved targets", 0.38, 0, 0.25, 0.30));
   } else {
-    p.push_back(panel("explorer_performance", "Policy performance per iteration", 0, 0, 0.63, 0.30));
+    p.push_back(
+        panel("explorer_performance", "Policy performance per iteration", 0, 0, 0.63, 0.30));
   }
   p.push_back(panel("explorer_slice", "Q-slice", 0, 0.30, 0.63, 0.42));
   p.push_back(panel("explorer_magnifier", "Magnifier", 0, 0.72, 0.63, 0.28));
@@ -123,7 +128,8 @@ bool ExplorerApp::IsExplorerScene(const std::string& text) {
     if (j.contains("shared") && j["shared"].contains("explorer")) return true;
     if (j.contains("panels")) {
       for (const auto& p : j["panels"]) {
-        if (p.contains("type") && p["type"].is_string() && p["type"].get<std::string>().rfind("explorer_", 0) == 0) {
+        if (p.contains("type") && p["type"].is_string() &&
+            p["type"].get<std::string>().rfind("explorer_", 0) == 0) {
           return true;
         }
       }

@@ -20,12 +20,12 @@
 
 namespace qscope::ui {
 
-struct ExplorerState;    // explorer_state.h: everything a scene stores
+struct ExplorerState;   // explorer_state.h: everything a scene stores
 class ExplorerSession;  // explorer_session.h: the live model behind the panels
 
 struct ExplorerOptions {
-  std::string run_dir;   // a run directory (store/run_dir.h); empty: FindDefaultRun()
-  int num_threads = 0;   // rollout threads of the background service; 0 = all hardware threads
+  std::string run_dir;  // a run directory (store/run_dir.h); empty: FindDefaultRun()
+  int num_threads = 0;  // rollout threads of the background service; 0 = all hardware threads
   void* title_font = nullptr;  // ImFont* for plot titles (FrameDriver::title_font()); may be null
 };
 

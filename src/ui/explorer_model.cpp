@@ -18,16 +18,23 @@ std::string Num(double v) {
 }
 
 std::string PolicyKey(const PolicyChoice& c, int iteration, bool has_run) {
-  const bool net = (c.kind == PolicyKind::kGreedy || c.kind == PolicyKind::kEpsilonGreedy) && has_run;
+  const bool net =
+      (c.kind == PolicyKind::kGreedy || c.kind == PolicyKind::kEpsilonGreedy) && has_run;
   std::string k;
   switch (c.kind) {
-    case PolicyKind::kGreedy: k = has_run ? "greedy" : "anti-angle"; break;
+    case PolicyKind::kGreedy:
+      k = has_run ? "greedy" : "anti-angle";
+      break;
     case PolicyKind::kEpsilonGreedy:
       k = std::string(has_run ? "eps-greedy" : "eps-anti-angle") + "(" + Num(c.epsilon) + "," +
           std::to_string(c.samples) + "," + std::to_string(c.seed) + ")";
       break;
-    case PolicyKind::kLeft: k = "left"; break;
-    case PolicyKind::kAntiAngle: k = "anti-angle"; break;
+    case PolicyKind::kLeft:
+      k = "left";
+      break;
+    case PolicyKind::kAntiAngle:
+      k = "anti-angle";
+      break;
   }
   if (net) k += "@" + std::to_string(iteration);
   return k;
@@ -93,7 +100,8 @@ RunData LoadRunData(const std::string& dir) {
   }
   d.retrain_returns.assign(n, {});
   for (const auto& r : run.ListRetrains()) {
-    if (r.iteration >= 0 && r.iteration < n) d.retrain_returns[r.iteration].push_back(r.eval.mean_return);
+    if (r.iteration >= 0 && r.iteration < n)
+      d.retrain_returns[r.iteration].push_back(r.eval.mean_return);
   }
   return d;
 }
@@ -108,10 +116,14 @@ std::shared_ptr<const Policy> MakePolicy(const PolicyChoice& choice, const RunDa
     base = std::make_shared<AntiAnglePolicy>();
   }
   switch (choice.kind) {
-    case PolicyKind::kGreedy: return base;
-    case PolicyKind::kEpsilonGreedy: return std::make_shared<EpsilonGreedyPolicy>(base, choice.epsilon);
-    case PolicyKind::kLeft: return std::make_shared<PushLeftPolicy>();
-    case PolicyKind::kAntiAngle: return std::make_shared<AntiAnglePolicy>();
+    case PolicyKind::kGreedy:
+      return base;
+    case PolicyKind::kEpsilonGreedy:
+      return std::make_shared<EpsilonGreedyPolicy>(base, choice.epsilon);
+    case PolicyKind::kLeft:
+      return std::make_shared<PushLeftPolicy>();
+    case PolicyKind::kAntiAngle:
+      return std::make_shared<AntiAnglePolicy>();
   }
   return base;
 }

@@ -22,9 +22,9 @@ namespace qscope::ui {
 // One run as the explorer needs it; empty (no iterations) when there is no run.
 struct RunData {
   std::string dir;
-  std::string algorithm;                  // "bsf-real", ...
-  std::vector<QNetWeights> nets;          // nets[i] = Q_i
-  std::vector<EvaluationSummary> evals;   // evals[i]: pi_i over the evaluation episodes
+  std::string algorithm;                 // "bsf-real", ...
+  std::vector<QNetWeights> nets;         // nets[i] = Q_i
+  std::vector<EvaluationSummary> evals;  // evals[i]: pi_i over the evaluation episodes
   // retrain[i]: mean returns of the policies retrained on iteration i's saved targets (one per
   // seed); empty where there are none.
   std::vector<std::vector<double>> retrain_returns;

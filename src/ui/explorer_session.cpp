@@ -15,8 +15,9 @@ constexpr int kMagnifierCoarsePoints = 128;
 
 std::string SpecString(const SliceSpec& s) {
   char buf[160];
-  std::snprintf(buf, sizeof buf, "%d|%.17g|%.17g|%d|%.17g|%.17g|%.17g|%.17g", static_cast<int>(s.sweep),
-                s.lo, s.hi, s.points, s.fixed.x, s.fixed.x_dot, s.fixed.theta, s.fixed.theta_dot);
+  std::snprintf(buf, sizeof buf, "%d|%.17g|%.17g|%d|%.17g|%.17g|%.17g|%.17g",
+                static_cast<int>(s.sweep), s.lo, s.hi, s.points, s.fixed.x, s.fixed.x_dot,
+                s.fixed.theta, s.fixed.theta_dot);
   return buf;
 }
 
@@ -83,8 +84,10 @@ void ExplorerSession::RefreshView(SliceView* v, const std::string& channel, cons
     v->fitted_right.clear();
     v->current_left.clear();
     v->current_right.clear();
-    if (v->has_fitted) NetCurves(run_.nets[i + 1], spec, &v->net_x, &v->fitted_left, &v->fitted_right);
-    if (v->has_current) NetCurves(run_.nets[i], spec, &v->net_x, &v->current_left, &v->current_right);
+    if (v->has_fitted)
+      NetCurves(run_.nets[i + 1], spec, &v->net_x, &v->fitted_left, &v->fitted_right);
+    if (v->has_current)
+      NetCurves(run_.nets[i], spec, &v->net_x, &v->current_left, &v->current_right);
     v->shown.reset();  // the strip needs the new net
     changed = true;
   }
@@ -105,13 +108,15 @@ void ExplorerSession::Update() {
   RefreshView(&slice_, kSliceChannel, state_.slice, state_.coarse_points, 0);
   // magnifier levels with a valid window
   const size_t levels = state_.magnifiers.size();
-  for (size_t k = levels; k < mags_.size(); ++k) service_->Clear(MagnifierChannel(static_cast<int>(k)));
+  for (size_t k = levels; k < mags_.size(); ++k)
+    service_->Clear(MagnifierChannel(static_cast<int>(k)));
   mags_.resize(levels);
   for (size_t k = 0; k < levels; ++k) {
     const Range w = state_.magnifiers[k].plot.limits.x;
     if (!w.Valid()) continue;
-    RefreshView(&mags_[k], MagnifierChannel(static_cast<int>(k)), MagnifierSpec(state_, static_cast<int>(k)),
-                kMagnifierCoarsePoints, 1 + static_cast<int>(k));
+    RefreshView(&mags_[k], MagnifierChannel(static_cast<int>(k)),
+                MagnifierSpec(state_, static_cast<int>(k)), kMagnifierCoarsePoints,
+                1 + static_cast<int>(k));
   }
   // the 2-D map, only when asked for
   if (!state_.map_enabled) {
@@ -165,10 +170,12 @@ void ExplorerSession::Update() {
 SweepStatus ExplorerSession::map_status() const { return service_->Status(kMapChannel); }
 
 std::vector<SliceJump> ExplorerSession::FindJumps(int level, int count) const {
-  const SliceView* v = level < 0 ? &slice_ : (level < static_cast<int>(mags_.size()) ? &mags_[level] : nullptr);
+  const SliceView* v =
+      level < 0 ? &slice_ : (level < static_cast<int>(mags_.size()) ? &mags_[level] : nullptr);
   if (!v || v->curves.xs.size() < 2) return {};
   const int n = static_cast<int>(v->curves.xs.size());
-  return FindLargestJumps(v->curves.xs, {v->curves.q_left, v->curves.q_right}, count, std::max(2, n / 200));
+  return FindLargestJumps(v->curves.xs, {v->curves.q_left, v->curves.q_right}, count,
+                          std::max(2, n / 200));
 }
 
 void ExplorerSession::MagnifyJump(int level, const SliceJump& j, double fraction) {

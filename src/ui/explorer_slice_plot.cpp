@@ -27,7 +27,8 @@ SlicePlot BuildSlicePlot(const ExplorerState& s, const SliceView& v, const std::
   }
   if (stochastic) {
     for (int a = 0; a < 2; ++a) {
-      Series b = MakeSeries(SeriesKind::kBand, a == 0 ? "95% band (left)" : "95% band (right)", ActionColor(a));
+      Series b = MakeSeries(SeriesKind::kBand, a == 0 ? "95% band (left)" : "95% band (right)",
+                            ActionColor(a));
       b.color.a = 0.25f;
       b.x = v.curves.xs;
       const auto& q = a == 0 ? v.curves.q_left : v.curves.q_right;
@@ -44,8 +45,10 @@ SlicePlot BuildSlicePlot(const ExplorerState& s, const SliceView& v, const std::
   const int i = s.iteration;
   if (s.show_fitted && v.has_fitted) {
     for (int a = 0; a < 2; ++a) {
-      Series l = MakeSeries(SeriesKind::kLine, "net Q_" + std::to_string(i + 1) + (a == 0 ? "(s, left)" : "(s, right)"),
-               ActionColor(a, true));
+      Series l =
+          MakeSeries(SeriesKind::kLine,
+                     "net Q_" + std::to_string(i + 1) + (a == 0 ? "(s, left)" : "(s, right)"),
+                     ActionColor(a, true));
       l.line_width = 2.0f;
       l.x = v.net_x;
       l.y = a == 0 ? v.fitted_left : v.fitted_right;
@@ -56,8 +59,9 @@ SlicePlot BuildSlicePlot(const ExplorerState& s, const SliceView& v, const std::
   }
   if (s.show_current_net && v.has_current) {
     for (int a = 0; a < 2; ++a) {
-      Series l = MakeSeries(SeriesKind::kLine, "net Q_" + std::to_string(i) + (a == 0 ? "(s, left)" : "(s, right)"),
-               ActionColor(a, true));
+      Series l = MakeSeries(SeriesKind::kLine,
+                            "net Q_" + std::to_string(i) + (a == 0 ? "(s, left)" : "(s, right)"),
+                            ActionColor(a, true));
       l.line_width = 1.2f;
       l.dashed = true;
       l.color.a = 0.7f;

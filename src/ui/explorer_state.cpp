@@ -7,9 +7,9 @@ namespace qscope::ui {
 namespace {
 
 constexpr const char* kSceneKind = "qscope-explorer-scene";
-constexpr int kMaxPoints = 200000;     // slice points (the paper uses 10,000)
-constexpr int kMaxMagnifiers = 8;      // nesting depth
-constexpr int kMaxGridCells = 512;     // per axis
+constexpr int kMaxPoints = 200000;  // slice points (the paper uses 10,000)
+constexpr int kMaxMagnifiers = 8;   // nesting depth
+constexpr int kMaxGridCells = 512;  // per axis
 
 const char* VarName(StateVariable v) { return StateVariableName(v); }
 
@@ -42,20 +42,28 @@ void ReadRange(const JsonIn& in, double* lo, double* hi) {
 
 const char* QuantityKey(GridQuantity q) {
   switch (q) {
-    case GridQuantity::kQMax: return "q_max";
-    case GridQuantity::kQLeft: return "q_left";
-    case GridQuantity::kQRight: return "q_right";
-    case GridQuantity::kGreedyAction: return "greedy_action";
-    case GridQuantity::kEpisodeLength: return "episode_length";
+    case GridQuantity::kQMax:
+      return "q_max";
+    case GridQuantity::kQLeft:
+      return "q_left";
+    case GridQuantity::kQRight:
+      return "q_right";
+    case GridQuantity::kGreedyAction:
+      return "greedy_action";
+    case GridQuantity::kEpisodeLength:
+      return "episode_length";
   }
   return "q_max";
 }
 
 const char* TabKey(LowerTab t) {
   switch (t) {
-    case LowerTab::kMap: return "map";
-    case LowerTab::kRetrain: return "retrain";
-    case LowerTab::kJumps: return "jumps";
+    case LowerTab::kMap:
+      return "map";
+    case LowerTab::kRetrain:
+      return "retrain";
+    case LowerTab::kJumps:
+      return "jumps";
   }
   return "map";
 }
@@ -64,10 +72,14 @@ const char* TabKey(LowerTab t) {
 
 const char* PolicyKindName(PolicyKind k) {
   switch (k) {
-    case PolicyKind::kGreedy: return "greedy";
-    case PolicyKind::kEpsilonGreedy: return "epsilon-greedy";
-    case PolicyKind::kLeft: return "left";
-    case PolicyKind::kAntiAngle: return "anti-angle";
+    case PolicyKind::kGreedy:
+      return "greedy";
+    case PolicyKind::kEpsilonGreedy:
+      return "epsilon-greedy";
+    case PolicyKind::kLeft:
+      return "left";
+    case PolicyKind::kAntiAngle:
+      return "anti-angle";
   }
   return "greedy";
 }
@@ -88,7 +100,8 @@ void ClampState(ExplorerState* s, int num_iterations) {
   if (!(s->slice.lo < s->slice.hi)) DefaultSweepRange(s->slice.sweep, &s->slice.lo, &s->slice.hi);
   s->coarse_points = std::clamp(s->coarse_points, 2, kMaxPoints);
   s->magnifier_points = std::clamp(s->magnifier_points, 2, kMaxPoints);
-  if (s->magnifiers.size() > static_cast<size_t>(kMaxMagnifiers)) s->magnifiers.resize(kMaxMagnifiers);
+  if (s->magnifiers.size() > static_cast<size_t>(kMaxMagnifiers))
+    s->magnifiers.resize(kMaxMagnifiers);
   s->player_level = std::clamp(s->player_level, -1, static_cast<int>(s->magnifiers.size()) - 1);
   s->player_index = std::clamp(s->player_index, -1,
                                (s->player_level < 0 ? s->slice.points : s->magnifier_points) - 1);
@@ -101,8 +114,10 @@ void ClampState(ExplorerState* s, int num_iterations) {
     s->grid.y_var = s->grid.x_var == StateVariable::kThetaDot ? StateVariable::kTheta
                                                               : StateVariable::kThetaDot;
   }
-  if (!(s->grid.x_lo < s->grid.x_hi)) DefaultSweepRange(s->grid.x_var, &s->grid.x_lo, &s->grid.x_hi);
-  if (!(s->grid.y_lo < s->grid.y_hi)) DefaultSweepRange(s->grid.y_var, &s->grid.y_lo, &s->grid.y_hi);
+  if (!(s->grid.x_lo < s->grid.x_hi))
+    DefaultSweepRange(s->grid.x_var, &s->grid.x_lo, &s->grid.x_hi);
+  if (!(s->grid.y_lo < s->grid.y_hi))
+    DefaultSweepRange(s->grid.y_var, &s->grid.y_lo, &s->grid.y_hi);
 }
 
 nlohmann::json StateToJson(const ExplorerState& s) {
@@ -126,14 +141,12 @@ nlohmann::json StateToJson(const ExplorerState& s) {
                 {"plot", PlotStateToJson(s.slice_plot)}};
   j["performance_plot"] = PlotStateToJson(s.perf_plot);
   nlohmann::json mags = nlohmann::json::array();
-  for (const auto& m : s.magnifiers) mags.push_back({{"plot", PlotStateToJson(m.plot)}, {"fit_y", m.fit_y}});
+  for (const auto& m : s.magnifiers)
+    mags.push_back({{"plot", PlotStateToJson(m.plot)}, {"fit_y", m.fit_y}});
   j["magnifiers"] = {{"points", s.magnifier_points}, {"levels", mags}};
-  j["player"] = {{"level", s.player_level},
-                 {"index", s.player_index},
-                 {"action", s.player_action},
-                 {"step", s.player_step},
-                 {"playing", s.player_playing},
-                 {"speed", s.player_speed}};
+  j["player"] = {{"level", s.player_level},     {"index", s.player_index},
+                 {"action", s.player_action},   {"step", s.player_step},
+                 {"playing", s.player_playing}, {"speed", s.player_speed}};
   j["map"] = {{"enabled", s.map_enabled},
               {"x", VarName(s.grid.x_var)},
               {"y", VarName(s.grid.y_var)},
@@ -216,8 +229,8 @@ void StateFromJson(const JsonIn& in, ExplorerState* s) {
   }
   if (in.Has("map")) {
     const JsonIn m = in["map"];
-    m.RejectUnknown({"enabled", "x", "y", "x_range", "y_range", "nx", "ny", "fixed", "quantity",
-                     "plot"});
+    m.RejectUnknown(
+        {"enabled", "x", "y", "x_range", "y_range", "nx", "ny", "fixed", "quantity", "plot"});
     m.Read("enabled", &s->map_enabled);
     if (m.Has("x")) s->grid.x_var = ReadVar(m["x"]);
     if (m.Has("y")) s->grid.y_var = ReadVar(m["y"]);
@@ -248,7 +261,9 @@ void StateFromJson(const JsonIn& in, ExplorerState* s) {
   if (in.Has("retrain_plot")) PlotStateFromJson(in["retrain_plot"], &s->retrain_plot);
   if (in.Has("lower_tab")) {
     const std::string t = in["lower_tab"].Choice({"map", "retrain", "jumps"});
-    s->lower_tab = t == "map" ? LowerTab::kMap : t == "retrain" ? LowerTab::kRetrain : LowerTab::kJumps;
+    s->lower_tab = t == "map"       ? LowerTab::kMap
+                   : t == "retrain" ? LowerTab::kRetrain
+                                    : LowerTab::kJumps;
   }
 }
 

@@ -36,7 +36,7 @@ struct PolicyChoice {
 
 // One magnifier level: a window of its parent's sweep, re-sampled at `points` points.
 struct MagnifierLevel {
-  PlotState plot;  // limits.x is the window; plot.magnifier_rect drives the next level
+  PlotState plot;      // limits.x is the window; plot.magnifier_rect drives the next level
   bool fit_y = false;  // fit limits.y to the data once they arrive (a new window)
 };
 
@@ -50,11 +50,11 @@ struct ExplorerState {
   int horizon = 1000;  // K of the true-Q rollouts
   double gamma = 0.99;
 
-  SliceSpec slice;              // sweep variable, range, points, fixed values
-  bool show_fitted = true;      // the net Q_{i+1} fitted on pi_i's targets (lines)
+  SliceSpec slice;                // sweep variable, range, points, fixed values
+  bool show_fitted = true;        // the net Q_{i+1} fitted on pi_i's targets (lines)
   bool show_current_net = false;  // the net Q_i itself (dashed lines)
-  bool show_strip = true;       // greedy-action disagreement strip below the slice
-  int coarse_points = 256;      // the first, quick pass of a slice
+  bool show_strip = true;         // greedy-action disagreement strip below the slice
+  int coarse_points = 256;        // the first, quick pass of a slice
 
   PlotState perf_plot;   // iteration-wise performance
   PlotState slice_plot;  // slice_plot.magnifier: the rectangle of magnifier level 0
@@ -62,12 +62,12 @@ struct ExplorerState {
   int magnifier_points = 2000;             // samples inside each magnifier window
 
   // cart-pole player: the trajectory from slice point `player_index` with `player_action` first
-  int player_level = -1;   // the view picked from: -1 the slice, k magnifier level k
-  int player_index = -1;   // index into that view's points; -1 = none picked
-  int player_action = 0;   // first action 0 (left) / 1 (right)
-  int player_step = 0;     // the step shown
+  int player_level = -1;  // the view picked from: -1 the slice, k magnifier level k
+  int player_index = -1;  // index into that view's points; -1 = none picked
+  int player_action = 0;  // first action 0 (left) / 1 (right)
+  int player_step = 0;    // the step shown
   bool player_playing = false;
-  int player_speed = 2;    // steps per frame while playing
+  int player_speed = 2;  // steps per frame while playing
 
   // 2-D map
   bool map_enabled = false;  // computing a map is expensive: off until asked for

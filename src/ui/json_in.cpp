@@ -56,9 +56,11 @@ double JsonIn::NumberIn(double lo, double hi) const {
 }
 
 long JsonIn::Integer(long lo, long hi) const {
-  if (!value_->is_number_integer()) Fail("an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  if (!value_->is_number_integer())
+    Fail("an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   const long v = value_->get<long>();
-  if (v < lo || v > hi) Fail("an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  if (v < lo || v > hi)
+    Fail("an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return v;
 }
 
@@ -98,7 +100,8 @@ void JsonIn::Read(const char* key, bool* out) const {
 void JsonIn::Read(const char* key, std::string* out) const {
   if (Has(key)) *out = (*this)[key].String();
 }
-void JsonIn::ReadChoice(const char* key, std::string* out, std::initializer_list<const char*> choices) const {
+void JsonIn::ReadChoice(const char* key, std::string* out,
+                        std::initializer_list<const char*> choices) const {
   if (Has(key)) *out = (*this)[key].Choice(choices);
 }
 
@@ -111,7 +114,9 @@ void JsonIn::RejectUnknown(std::initializer_list<const char*> known) const {
       ok = ok || it.key() == k;
       list += std::string(list.empty() ? "" : ", ") + k;
     }
-    if (!ok) throw SceneError(file_, path_ + "/" + it.key(), "unknown member (expected one of: " + list + ")");
+    if (!ok)
+      throw SceneError(file_, path_ + "/" + it.key(),
+                       "unknown member (expected one of: " + list + ")");
   }
 }
 

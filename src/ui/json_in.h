@@ -14,7 +14,9 @@ namespace qscope::ui {
 class SceneError : public std::runtime_error {
  public:
   SceneError(const std::string& file, const std::string& path, const std::string& what)
-      : std::runtime_error(file + ": " + (path.empty() ? "/" : path) + ": " + what), file_(file), path_(path) {}
+      : std::runtime_error(file + ": " + (path.empty() ? "/" : path) + ": " + what),
+        file_(file),
+        path_(path) {}
   const std::string& file() const { return file_; }
   const std::string& json_path() const { return path_; }
 
@@ -56,7 +58,8 @@ class JsonIn {
   void Read(const char* key, int* out, long lo, long hi) const;
   void Read(const char* key, bool* out) const;
   void Read(const char* key, std::string* out) const;
-  void ReadChoice(const char* key, std::string* out, std::initializer_list<const char*> choices) const;
+  void ReadChoice(const char* key, std::string* out,
+                  std::initializer_list<const char*> choices) const;
 
   // Fails naming the first member not in `known` (catches typos in scenes).
   void RejectUnknown(std::initializer_list<const char*> known) const;

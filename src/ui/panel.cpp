@@ -10,7 +10,9 @@ std::map<std::string, PanelFactory>& Registry() {
 }
 }  // namespace
 
-PanelRegistrar::PanelRegistrar(const char* type, PanelFactory factory) { Registry()[type] = std::move(factory); }
+PanelRegistrar::PanelRegistrar(const char* type, PanelFactory factory) {
+  Registry()[type] = std::move(factory);
+}
 
 std::unique_ptr<Panel> CreatePanel(const std::string& type) {
   auto it = Registry().find(type);

@@ -1,7 +1,8 @@
 // Panels: one ImGui window each, one panel type per file (panel_*.cpp), registered by name so
 // scenes can list them and other layers (the explorer) add their own without touching this code:
 //
-//   namespace { const qscope::ui::PanelRegistrar kReg("qslice", [] { return std::make_unique<QSlicePanel>(); }); }
+//   namespace { const qscope::ui::PanelRegistrar kReg("qslice", [] { return
+//   std::make_unique<QSlicePanel>(); }); }
 //
 // (qscope_ui is linked whole-archive so such static registrars are kept; see CMakeLists.txt.)
 #pragma once
@@ -22,9 +23,9 @@ struct AppState;
 
 // What a panel may use while drawing.
 struct PanelContext {
-  AppState* app = nullptr;                   // shared selections (AppState::shared) and the size
-  float ui_scale = 1;                        // 1 at 1600x1000 (FrameDriver::ui_scale)
-  std::function<void(int)> request_frames;   // ask the host for more frames (background results)
+  AppState* app = nullptr;                  // shared selections (AppState::shared) and the size
+  float ui_scale = 1;                       // 1 at 1600x1000 (FrameDriver::ui_scale)
+  std::function<void(int)> request_frames;  // ask the host for more frames (background results)
 };
 
 // One plot of a panel, for SVG/CSV export.

@@ -22,8 +22,9 @@ class ExplorerCartPolePanel final : public ExplorerPanel {
     const float fs = ImGui::GetFontSize();
     const Trajectory& t = s.trajectory();
     if (st.player_index < 0 || t.steps() == 0) {
-      ImGui::TextWrapped("Click a point of the slice (or of a magnifier) to play the episode that starts there "
-                         "with that first action.");
+      ImGui::TextWrapped(
+          "Click a point of the slice (or of a magnifier) to play the episode that starts there "
+          "with that first action.");
       EndExplorerPanel(ctx, s);
       return;
     }
@@ -52,11 +53,11 @@ class ExplorerCartPolePanel final : public ExplorerPanel {
     const int k = std::clamp(st.player_step, 0, t.steps());
     const CartPoleState& x = t.states[k];
     const double disc = k > 0 ? t.discounted[k - 1] : 0, undisc = k > 0 ? t.undiscounted[k - 1] : 0;
-    ImGui::Text("step %d / %d%s   action %s   return so far %.3f (discounted), %.1f (undiscounted)", k, t.steps(),
-                t.terminated ? " (falls)" : " (horizon)", k < t.steps() ? (t.actions[k] ? "right" : "left") : "-",
-                disc, undisc);
-    ImGui::Text("x = %+.4f  x_dot = %+.4f  theta = %+.5f  theta_dot = %+.4f   Q = %.4f", x.x, x.x_dot, x.theta,
-                x.theta_dot, t.discounted.back());
+    ImGui::Text("step %d / %d%s   action %s   return so far %.3f (discounted), %.1f (undiscounted)",
+                k, t.steps(), t.terminated ? " (falls)" : " (horizon)",
+                k < t.steps() ? (t.actions[k] ? "right" : "left") : "-", disc, undisc);
+    ImGui::Text("x = %+.4f  x_dot = %+.4f  theta = %+.5f  theta_dot = %+.4f   Q = %.4f", x.x,
+                x.x_dot, x.theta, x.theta_dot, t.discounted.back());
 
     // ---- the cart and pole (left half) and theta, x over time (right half) ----
     const ImVec2 avail = ImGui::GetContentRegionAvail();
@@ -71,10 +72,13 @@ class ExplorerCartPolePanel final : public ExplorerPanel {
     const float bound_l = p0.x + w / 2 - static_cast<float>(kXThreshold) * scale;
     const float bound_r = p0.x + w / 2 + static_cast<float>(kXThreshold) * scale;
     dl->AddLine(ImVec2(p0.x, ground), ImVec2(p0.x + w, ground), IM_COL32(0, 0, 0, 255), 1.5f);
-    dl->AddLine(ImVec2(bound_l, ground - 0.1f * h), ImVec2(bound_l, ground + 0.05f * h), IM_COL32(214, 39, 40, 255), 2);
-    dl->AddLine(ImVec2(bound_r, ground - 0.1f * h), ImVec2(bound_r, ground + 0.05f * h), IM_COL32(214, 39, 40, 255), 2);
+    dl->AddLine(ImVec2(bound_l, ground - 0.1f * h), ImVec2(bound_l, ground + 0.05f * h),
+                IM_COL32(214, 39, 40, 255), 2);
+    dl->AddLine(ImVec2(bound_r, ground - 0.1f * h), ImVec2(bound_r, ground + 0.05f * h),
+                IM_COL32(214, 39, 40, 255), 2);
     const float cart_w = 0.5f * scale, cart_h = 0.3f * scale;
-    dl->AddRectFilled(ImVec2(cx - cart_w / 2, ground - cart_h), ImVec2(cx + cart_w / 2, ground), IM_COL32(40, 40, 40, 255));
+    dl->AddRectFilled(ImVec2(cx - cart_w / 2, ground - cart_h), ImVec2(cx + cart_w / 2, ground),
+                      IM_COL32(40, 40, 40, 255));
     const float pole = static_cast<float>(2 * kPoleHalfLength) * scale;
     const ImVec2 pivot(cx, ground - cart_h);
     const ImVec2 tip(pivot.x + pole * static_cast<float>(std::sin(x.theta)),
@@ -90,10 +94,11 @@ class ExplorerCartPolePanel final : public ExplorerPanel {
                             IM_COL32(44, 160, 44, 255));
     }
     // time plots
-    if (plot_key_ != s.slice().key + std::to_string(st.player_index) + std::to_string(st.player_action) +
-                         std::to_string(st.player_level) || plot_step_ != k) {
-      plot_key_ = s.slice().key + std::to_string(st.player_index) + std::to_string(st.player_action) +
-                  std::to_string(st.player_level);
+    if (plot_key_ != s.slice().key + std::to_string(st.player_index) +
+                         std::to_string(st.player_action) + std::to_string(st.player_level) ||
+        plot_step_ != k) {
+      plot_key_ = s.slice().key + std::to_string(st.player_index) +
+                  std::to_string(st.player_action) + std::to_string(st.player_level);
       plot_step_ = k;
       spec_ = PlotSpec{};
       spec_.title = "theta and x over the episode";
@@ -129,7 +134,8 @@ class ExplorerCartPolePanel final : public ExplorerPanel {
   int plot_step_ = -1;
 };
 
-const PanelRegistrar kRegistrar("explorer_cartpole", [] { return std::make_unique<ExplorerCartPolePanel>(); });
+const PanelRegistrar kRegistrar("explorer_cartpole",
+                                [] { return std::make_unique<ExplorerCartPolePanel>(); });
 
 }  // namespace
 }  // namespace qscope::ui

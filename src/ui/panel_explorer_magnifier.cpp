@@ -37,26 +37,31 @@ class ExplorerMagnifierPanel final : public ExplorerPanel {
     }
     ImGui::SameLine();
     if (ImGui::Button(levels == 0 ? "magnify" : "nest deeper")) {
-      const Range parent = levels == 0 ? Range{st.slice.lo, st.slice.hi} : st.magnifiers[levels - 1].plot.limits.x;
+      const Range parent =
+          levels == 0 ? Range{st.slice.lo, st.slice.hi} : st.magnifiers[levels - 1].plot.limits.x;
       SetMagnifierWindow(&st, levels, WindowAround(0.5 * (parent.lo + parent.hi), parent, 0.1));
     }
     ImGui::SameLine();
     if (levels > 0 && ImGui::Button("up one level")) {
       st.magnifiers.pop_back();
-      if (st.magnifiers.empty()) st.slice_plot.magnifier = false;
-      else st.magnifiers.back().plot.magnifier = false;
+      if (st.magnifiers.empty())
+        st.slice_plot.magnifier = false;
+      else
+        st.magnifiers.back().plot.magnifier = false;
       if (st.player_level >= static_cast<int>(st.magnifiers.size())) st.player_index = -1;
     }
     ImGui::SameLine();
     ImGui::SetNextItemWidth(7 * fs);
     int pts = st.magnifier_points;
-    if (ImGui::InputInt("points per window", &pts, 500, 2000, ImGuiInputTextFlags_EnterReturnsTrue)) {
+    if (ImGui::InputInt("points per window", &pts, 500, 2000,
+                        ImGuiInputTextFlags_EnterReturnsTrue)) {
       st.magnifier_points = std::clamp(pts, 2, 200000);
     }
     // the jump list
     if (!s.jumps.empty()) {
-      ImGui::TextDisabled("largest jumps in %s (click: magnify there):",
-                          s.jumps_level < 0 ? "the slice" : ("level " + std::to_string(s.jumps_level)).c_str());
+      ImGui::TextDisabled(
+          "largest jumps in %s (click: magnify there):",
+          s.jumps_level < 0 ? "the slice" : ("level " + std::to_string(s.jumps_level)).c_str());
       for (size_t j = 0; j < s.jumps.size(); ++j) {
         const SliceJump& jp = s.jumps[j];
         char row[160];
@@ -72,8 +77,10 @@ class ExplorerMagnifierPanel final : public ExplorerPanel {
       }
     }
     if (levels == 0) {
-      ImGui::TextWrapped("No magnifier: press \"magnify\", tick \"magnifier\" on the slice, or find discontinuities "
-                         "and click one.");
+      ImGui::TextWrapped(
+          "No magnifier: press \"magnify\", tick \"magnifier\" on the slice, or find "
+          "discontinuities "
+          "and click one.");
       EndExplorerPanel(ctx, s);
       return;
     }
@@ -105,19 +112,23 @@ class ExplorerMagnifierPanel final : public ExplorerPanel {
         keys_[k] = key;
         const double span = v.spec.hi - v.spec.lo;
         char title[128];
-        std::snprintf(title, sizeof title, "Level %d: width %.3g (%d points)", k, span, v.spec.points);
+        std::snprintf(title, sizeof title, "Level %d: width %.3g (%d points)", k, span,
+                      v.spec.points);
         plots_[k] = BuildSlicePlot(st, v, title, stochastic, player_x);
       }
       ImGui::SetCursorScreenPos(ImVec2(origin.x + (k - first) * w, origin.y));
       ImGui::PushID(k);
-      const PlotResult r = DrawPlot("magnified", plots_[k].spec, &ps, ImVec2(w, avail.y - 1.4f * fs));
+      const PlotResult r =
+          DrawPlot("magnified", plots_[k].spec, &ps, ImVec2(w, avail.y - 1.4f * fs));
       s.plot_layouts["mag" + std::to_string(k)] = r.layout;
-      ImGui::SetCursorScreenPos(ImVec2(origin.x + (k - first) * w + 4, origin.y + avail.y - 1.3f * fs));
+      ImGui::SetCursorScreenPos(
+          ImVec2(origin.x + (k - first) * w + 4, origin.y + avail.y - 1.3f * fs));
       ProgressLine("re-sampled", v.status);
       ImGui::PopID();
       PlotState& parent = k == 0 ? st.slice_plot : st.magnifiers[k - 1].plot;
       if (r.view_changed) SyncMagnifier(&parent, &ps, false, true);
-      if (r.magnifier_changed && k + 1 < levels) SyncMagnifier(&ps, &st.magnifiers[k + 1].plot, true, false);
+      if (r.magnifier_changed && k + 1 < levels)
+        SyncMagnifier(&ps, &st.magnifiers[k + 1].plot, true, false);
       if (PlotClicked(r.hovered) && r.hover_series >= 0) {
         const int idx = SlicePointOf(plots_[k], v, r.hover_series, r.hover_index);
         if (idx >= 0) {
@@ -163,7 +174,8 @@ class ExplorerMagnifierPanel final : public ExplorerPanel {
   std::vector<std::string> keys_;
 };
 
-const PanelRegistrar kRegistrar("explorer_magnifier", [] { return std::make_unique<ExplorerMagnifierPanel>(); });
+const PanelRegistrar kRegistrar("explorer_magnifier",
+                                [] { return std::make_unique<ExplorerMagnifierPanel>(); });
 
 }  // namespace
 }  // namespace qscope::ui

@@ -23,13 +23,17 @@ class ExplorerMapPanel final : public ExplorerPanel {
     ImGui::Checkbox("compute", &st.map_enabled);
     ImGui::SameLine();
     if (StateVariableCombo("x##map", &g.x_var, 6 * fs)) {
-      if (g.x_var == g.y_var) g.y_var = g.x_var == StateVariable::kTheta ? StateVariable::kThetaDot : StateVariable::kTheta;
+      if (g.x_var == g.y_var)
+        g.y_var =
+            g.x_var == StateVariable::kTheta ? StateVariable::kThetaDot : StateVariable::kTheta;
       DefaultSweepRange(g.x_var, &g.x_lo, &g.x_hi);
       DefaultSweepRange(g.y_var, &g.y_lo, &g.y_hi);
     }
     ImGui::SameLine();
     if (StateVariableCombo("y##map", &g.y_var, 6 * fs)) {
-      if (g.x_var == g.y_var) g.x_var = g.y_var == StateVariable::kTheta ? StateVariable::kThetaDot : StateVariable::kTheta;
+      if (g.x_var == g.y_var)
+        g.x_var =
+            g.y_var == StateVariable::kTheta ? StateVariable::kThetaDot : StateVariable::kTheta;
       DefaultSweepRange(g.x_var, &g.x_lo, &g.x_hi);
       DefaultSweepRange(g.y_var, &g.y_lo, &g.y_hi);
     }
@@ -37,23 +41,26 @@ class ExplorerMapPanel final : public ExplorerPanel {
     int res = g.nx;
     ImGui::SetNextItemWidth(7 * fs);
     if (ImGui::SliderInt("cells", &res, 8, 256)) g.nx = g.ny = res;
-    const char* quantities[] = {"max_a Q", "Q(s, left)", "Q(s, right)", "greedy action of true Q", "episode length"};
+    const char* quantities[] = {"max_a Q", "Q(s, left)", "Q(s, right)", "greedy action of true Q",
+                                "episode length"};
     int q = static_cast<int>(st.map_quantity);
     ImGui::SetNextItemWidth(12 * fs);
     if (ImGui::Combo("show", &q, quantities, 5)) st.map_quantity = static_cast<GridQuantity>(q);
     ImGui::SameLine();
     // the held variables follow the slice's
     g.fixed = st.slice.fixed;
-    if (st.map_enabled) ProgressLine("map", s.map_status());
-    else ImGui::TextDisabled("(tick compute: %d x %d rollouts pairs)", g.nx, g.ny);
+    if (st.map_enabled)
+      ProgressLine("map", s.map_status());
+    else
+      ImGui::TextDisabled("(tick compute: %d x %d rollouts pairs)", g.nx, g.ny);
 
     if (s.map_values().empty()) spec_.series.clear();
     if (!s.map_values().empty() && version_ != s.map_version()) {
       version_ = s.map_version();
       const GridSpec& mg = s.map_grid();
       spec_ = PlotSpec{};
-      spec_.title = std::string(GridQuantityName(st.map_quantity)) + " over " + StateVariableName(mg.x_var) + " x " +
-                    StateVariableName(mg.y_var);
+      spec_.title = std::string(GridQuantityName(st.map_quantity)) + " over " +
+                    StateVariableName(mg.x_var) + " x " + StateVariableName(mg.y_var);
       spec_.x.label = StateVariableName(mg.x_var);
       spec_.y.label = StateVariableName(mg.y_var);
       spec_.colorbar_label = GridQuantityName(st.map_quantity);
@@ -63,16 +70,19 @@ class ExplorerMapPanel final : public ExplorerPanel {
       h.nx = mg.nx;
       h.ny = mg.ny;
       // cell centres at the grid points: extend half a cell
-      const double dx = (mg.x_hi - mg.x_lo) / std::max(1, mg.nx - 1), dy = (mg.y_hi - mg.y_lo) / std::max(1, mg.ny - 1);
+      const double dx = (mg.x_hi - mg.x_lo) / std::max(1, mg.nx - 1),
+                   dy = (mg.y_hi - mg.y_lo) / std::max(1, mg.ny - 1);
       h.grid_x = {mg.x_lo - dx / 2, mg.x_hi + dx / 2};
       h.grid_y = {mg.y_lo - dy / 2, mg.y_hi + dy / 2};
-      h.colormap = st.map_quantity == GridQuantity::kGreedyAction ? render::Colormap::kCoolwarm : render::Colormap::kViridis;
+      h.colormap = st.map_quantity == GridQuantity::kGreedyAction ? render::Colormap::kCoolwarm
+                                                                  : render::Colormap::kViridis;
       spec_.series = {h};
     }
     if (spec_.series.empty()) {
       ImGui::TextWrapped("No map yet.");
     } else {
-      s.plot_layouts["map"] = DrawPlot("map", spec_, &st.map_plot, ImGui::GetContentRegionAvail()).layout;
+      s.plot_layouts["map"] =
+          DrawPlot("map", spec_, &st.map_plot, ImGui::GetContentRegionAvail()).layout;
     }
     EndExplorerPanel(ctx, s);
   }
@@ -87,7 +97,8 @@ class ExplorerMapPanel final : public ExplorerPanel {
   uint64_t version_ = 0;
 };
 
-const PanelRegistrar kRegistrar("explorer_map", [] { return std::make_unique<ExplorerMapPanel>(); });
+const PanelRegistrar kRegistrar("explorer_map",
+                                [] { return std::make_unique<ExplorerMapPanel>(); });
 
 }  // namespace
 }  // namespace qscope::ui

@@ -22,8 +22,9 @@ class ExplorerPerformancePanel final : public ExplorerPanel {
     const RunData& run = s.run();
     const int n = run.num_iterations();
     if (n == 0) {
-      ImGui::TextWrapped("No run loaded: the true Q-values of the simple policies (always-left, "
-                         "anti-angle) only. Open a run with `qscope explore --run DIR`.");
+      ImGui::TextWrapped(
+          "No run loaded: the true Q-values of the simple policies (always-left, "
+          "anti-angle) only. Open a run with `qscope explore --run DIR`.");
       EndExplorerPanel(ctx, s);
       return;
     }
@@ -35,18 +36,23 @@ class ExplorerPerformancePanel final : public ExplorerPanel {
     ImGui::SliderInt("##iteration", &st.iteration, 0, n - 1, "iteration i = %d");
     RecordItem(s, "iteration_slider");
     ImGui::SameLine();
-    if (ImGui::ArrowButton("##next", ImGuiDir_Right)) st.iteration = std::min(n - 1, st.iteration + 1);
+    if (ImGui::ArrowButton("##next", ImGuiDir_Right))
+      st.iteration = std::min(n - 1, st.iteration + 1);
     if (!ImGui::IsAnyItemActive() && !ImGui::GetIO().WantTextInput) {
-      if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_LeftArrow))) st.iteration = std::max(0, st.iteration - 1);
-      if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_RightArrow))) st.iteration = std::min(n - 1, st.iteration + 1);
+      if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_LeftArrow)))
+        st.iteration = std::max(0, st.iteration - 1);
+      if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_RightArrow)))
+        st.iteration = std::min(n - 1, st.iteration + 1);
     }
     const EvaluationSummary& e = run.evals[st.iteration];
     ImGui::SameLine();
     ImGui::Text("pi_%d: mean return %.1f, %.1f%% reach %d steps%s", st.iteration, e.mean_return,
                 100 * e.fraction_full, e.max_steps, e.successful ? "  (successful)" : "");
 
-    if (built_dir_ != run.dir || built_n_ != n || built_iteration_ != st.iteration) Build(run, st.iteration);
-    const PlotResult r = DrawPlot("performance", spec_, &st.perf_plot, ImGui::GetContentRegionAvail());
+    if (built_dir_ != run.dir || built_n_ != n || built_iteration_ != st.iteration)
+      Build(run, st.iteration);
+    const PlotResult r =
+        DrawPlot("performance", spec_, &st.perf_plot, ImGui::GetContentRegionAvail());
     s.plot_layouts["performance"] = r.layout;
     if (PlotClicked(r.hovered)) {
       const double x = r.layout.xm.FromPixel(ImGui::GetIO().MousePos.x);
@@ -76,7 +82,8 @@ class ExplorerPerformancePanel final : public ExplorerPanel {
     line.y = p.mean_return;
     line.marker = Marker::kCircle;
     line.marker_size = 2.0f;
-    Series share = MakeSeries(SeriesKind::kScatter, "share at cap (x cap)", Color{0.3f, 0.3f, 0.3f, 1});
+    Series share =
+        MakeSeries(SeriesKind::kScatter, "share at cap (x cap)", Color{0.3f, 0.3f, 0.3f, 1});
     share.marker = Marker::kCross;
     share.marker_size = 4.0f;
     share.x = p.iteration;

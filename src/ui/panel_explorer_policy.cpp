@@ -53,7 +53,8 @@ class ExplorerPolicyPanel final : public ExplorerPanel {
     ImGui::SameLine();
     ImGui::SetNextItemWidth(8 * fs);
     double g = st.gamma;
-    if (ImGui::InputDouble("gamma", &g, 0, 0, "%.4f", ImGuiInputTextFlags_EnterReturnsTrue) && g > 0 && g <= 1) {
+    if (ImGui::InputDouble("gamma", &g, 0, 0, "%.4f", ImGuiInputTextFlags_EnterReturnsTrue) &&
+        g > 0 && g <= 1) {
       st.gamma = g;
     }
     ImGui::Separator();
@@ -64,14 +65,16 @@ class ExplorerPolicyPanel final : public ExplorerPanel {
     if (st.map_enabled) ProgressLine("2-D map", s.map_status());
     ImGui::TextDisabled("cached views: %zu", s.service().cache_size());
     if (s.slice().shown && s.slice().shown->full) {
-      ImGui::TextDisabled("slice: %lld transitions simulated", static_cast<long long>(s.slice().shown->q.total_steps));
+      ImGui::TextDisabled("slice: %lld transitions simulated",
+                          static_cast<long long>(s.slice().shown->q.total_steps));
     }
     ImGui::TextDisabled("run: %s", s.run().dir.empty() ? "(none)" : s.run().dir.c_str());
     EndExplorerPanel(ctx, s);
   }
 };
 
-const PanelRegistrar kRegistrar("explorer_policy", [] { return std::make_unique<ExplorerPolicyPanel>(); });
+const PanelRegistrar kRegistrar("explorer_policy",
+                                [] { return std::make_unique<ExplorerPolicyPanel>(); });
 
 }  // namespace
 }  // namespace qscope::ui

@@ -16,7 +16,8 @@ class ExplorerRetrainPanel final : public ExplorerPanel {
     session_ = &s;
     const RunData& run = s.run();
     if (!run.has_retrain()) {
-      ImGui::TextWrapped("This run has no retrain data (make some with `qscope retrain --run DIR ...`).");
+      ImGui::TextWrapped(
+          "This run has no retrain data (make some with `qscope retrain --run DIR ...`).");
       EndExplorerPanel(ctx, s);
       return;
     }
@@ -57,7 +58,8 @@ class ExplorerRetrainPanel final : public ExplorerPanel {
   int built_iteration_ = -1;
 };
 
-const PanelRegistrar kRegistrar("explorer_retrain", [] { return std::make_unique<ExplorerRetrainPanel>(); });
+const PanelRegistrar kRegistrar("explorer_retrain",
+                                [] { return std::make_unique<ExplorerRetrainPanel>(); });
 
 }  // namespace
 }  // namespace qscope::ui

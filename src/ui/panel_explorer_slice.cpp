@@ -31,7 +31,8 @@ class ExplorerSlicePanel final : public ExplorerPanel {
 
     // ---- controls ----
     SliceSpec& spec = st.slice;
-    if (StateVariableCombo("sweep", &spec.sweep, 7 * fs)) DefaultSweepRange(spec.sweep, &spec.lo, &spec.hi);
+    if (StateVariableCombo("sweep", &spec.sweep, 7 * fs))
+      DefaultSweepRange(spec.sweep, &spec.lo, &spec.hi);
     ImGui::SameLine();
     ImGui::SetNextItemWidth(7 * fs);
     int points = spec.points;
@@ -57,7 +58,8 @@ class ExplorerSlicePanel final : public ExplorerPanel {
       HeldRange(v, &lo, &hi);
       if (shown++ > 0) ImGui::SameLine();
       ImGui::SetNextItemWidth(11 * fs);
-      ImGui::SliderScalar(StateVariableName(v), ImGuiDataType_Double, &StateComponent(spec.fixed, v), &lo, &hi, "%.4f");
+      ImGui::SliderScalar(StateVariableName(v), ImGuiDataType_Double,
+                          &StateComponent(spec.fixed, v), &lo, &hi, "%.4f");
       RecordItem(s, std::string("fixed_") + StateVariableName(v), 11 * fs);
     }
     ImGui::Checkbox("fitted Q_i+1", &st.show_fitted);
@@ -107,7 +109,8 @@ class ExplorerSlicePanel final : public ExplorerPanel {
     ImVec2 avail = ImGui::GetContentRegionAvail();
     const float strip_h = st.show_strip ? std::floor(2.4f * fs) : 0;
     st.slice_plot.magnifier = !st.magnifiers.empty();
-    const PlotResult r = DrawPlot("slice", plot_.spec, &st.slice_plot, ImVec2(avail.x, avail.y - strip_h));
+    const PlotResult r =
+        DrawPlot("slice", plot_.spec, &st.slice_plot, ImVec2(avail.x, avail.y - strip_h));
     s.plot_layouts["slice"] = r.layout;
     if (r.magnifier_changed && !st.magnifiers.empty()) {
       SyncMagnifier(&st.slice_plot, &st.magnifiers[0].plot, true, false);
@@ -145,9 +148,12 @@ class ExplorerSlicePanel final : public ExplorerPanel {
       for (const DisagreementRun& run : FindDisagreements(v.true_greedy, v.fitted_greedy)) {
         disagree += run.end - run.begin;
         // each point covers half the gap to its neighbours
-        const double xa = run.begin > 0 ? 0.5 * (v.curves.xs[run.begin - 1] + v.curves.xs[run.begin]) : v.curves.xs[0];
-        const double xb = run.end < static_cast<int>(n) ? 0.5 * (v.curves.xs[run.end - 1] + v.curves.xs[run.end])
-                                                        : v.curves.xs[n - 1];
+        const double xa = run.begin > 0
+                              ? 0.5 * (v.curves.xs[run.begin - 1] + v.curves.xs[run.begin])
+                              : v.curves.xs[0];
+        const double xb = run.end < static_cast<int>(n)
+                              ? 0.5 * (v.curves.xs[run.end - 1] + v.curves.xs[run.end])
+                              : v.curves.xs[n - 1];
         float pa = static_cast<float>(L.xm.ToPixel(xa)), pb = static_cast<float>(L.xm.ToPixel(xb));
         if (pb - pa < 1) pb = pa + 1;
         dl->AddRectFilled(ImVec2(pa, y0), ImVec2(pb, y1), IM_COL32(214, 39, 40, 255));
@@ -158,11 +164,13 @@ class ExplorerSlicePanel final : public ExplorerPanel {
     if (!v.has_fitted) {
       std::snprintf(label, sizeof label, "no Q_i+1 in the run: no disagreement strip");
     } else {
-      std::snprintf(label, sizeof label, "greedy(true Q) != greedy(Q_i+1): %d of %zu points (%.1f%%)", disagree, n,
+      std::snprintf(label, sizeof label,
+                    "greedy(true Q) != greedy(Q_i+1): %d of %zu points (%.1f%%)", disagree, n,
                     n ? 100.0 * disagree / n : 0.0);
     }
     const float tw = ImGui::CalcTextSize(label).x;
-    dl->AddText(ImVec2(std::max(L.plot_x0, L.plot_x1 - tw), y1 + 1), IM_COL32(60, 60, 60, 255), label);
+    dl->AddText(ImVec2(std::max(L.plot_x0, L.plot_x1 - tw), y1 + 1), IM_COL32(60, 60, 60, 255),
+                label);
     ImGui::Dummy(ImVec2(1, h));
   }
 
@@ -170,7 +178,8 @@ class ExplorerSlicePanel final : public ExplorerPanel {
   std::string built_key_;
 };
 
-const PanelRegistrar kRegistrar("explorer_slice", [] { return std::make_unique<ExplorerSlicePanel>(); });
+const PanelRegistrar kRegistrar("explorer_slice",
+                                [] { return std::make_unique<ExplorerSlicePanel>(); });
 
 }  // namespace
 }  // namespace qscope::ui

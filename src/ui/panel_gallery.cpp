@@ -38,7 +38,8 @@ class GalleryPanel final : public Panel {
   nlohmann::json Save() const override {
     nlohmann::json plots;
     for (int i = 0; i < 4; ++i) plots[kGalleryPlots[i]] = PlotStateToJson(states_[i]);
-    return {{"plot", plot_}, {"points", points_}, {"seed", seed_}, {"log_y", log_y_}, {"plots", plots}};
+    return {
+        {"plot", plot_}, {"points", points_}, {"seed", seed_}, {"log_y", log_y_}, {"plots", plots}};
   }
 
   void Draw(PanelContext&) override {
@@ -61,7 +62,8 @@ class GalleryPanel final : public Panel {
   std::vector<NamedPlot> Plots() const override {
     std::vector<NamedPlot> out;
     for (int i = 0; i < 4; ++i) {
-      if (plot_ == "all" || plot_ == kGalleryPlots[i]) out.push_back({kGalleryPlots[i], &specs_[i], &states_[i]});
+      if (plot_ == "all" || plot_ == kGalleryPlots[i])
+        out.push_back({kGalleryPlots[i], &specs_[i], &states_[i]});
     }
     return out;
   }
@@ -123,7 +125,8 @@ class GalleryPanel final : public Panel {
     for (int i = 0; i < points_; ++i) {
       const double x = rng.Uniform(-3, 3);
       Series& t = (i % 2) ? b : a;
-      const double y = (i % 2) ? 2 + x * x / 3 + 0.4 * normal() : 1 + 0.5 * std::sin(2 * x) + 0.2 * normal();
+      const double y =
+          (i % 2) ? 2 + x * x / 3 + 0.4 * normal() : 1 + 0.5 * std::sin(2 * x) + 0.2 * normal();
       t.x.push_back(x);
       t.y.push_back(log_y_ ? std::exp(y) : y);
     }

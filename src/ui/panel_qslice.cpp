@@ -18,8 +18,8 @@ class QSlicePanel final : public Panel {
   QSlicePanel() { DefaultSweepRange(sweep_, &range_.lo, &range_.hi); }
 
   void Load(const JsonIn& in) override {
-    in.RejectUnknown({"policy", "sweep", "points", "horizon", "gamma", "fixed", "range", "magnifier",
-                      "controls", "plot", "zoom"});
+    in.RejectUnknown({"policy", "sweep", "points", "horizon", "gamma", "fixed", "range",
+                      "magnifier", "controls", "plot", "zoom"});
     in.ReadChoice("policy", &policy_, {"left", "anti-angle"});
     if (in.Has("sweep")) {
       const std::string s = in["sweep"].Choice({"x", "x_dot", "theta", "theta_dot"});
@@ -56,7 +56,11 @@ class QSlicePanel final : public Panel {
             {"points", points_},
             {"horizon", horizon_},
             {"gamma", gamma_},
-            {"fixed", {{"x", fixed_.x}, {"x_dot", fixed_.x_dot}, {"theta", fixed_.theta}, {"theta_dot", fixed_.theta_dot}}},
+            {"fixed",
+             {{"x", fixed_.x},
+              {"x_dot", fixed_.x_dot},
+              {"theta", fixed_.theta},
+              {"theta_dot", fixed_.theta_dot}}},
             {"range", {range_.lo, range_.hi}},
             {"magnifier", magnifier_},
             {"controls", controls_},
@@ -106,10 +110,12 @@ class QSlicePanel final : public Panel {
 
  private:
   void Compute() {
-    const std::string key = policy_ + "|" + std::to_string(static_cast<int>(sweep_)) + "|" + std::to_string(points_) + "|" +
-                            std::to_string(horizon_) + "|" + std::to_string(gamma_) + "|" + std::to_string(range_.lo) + "|" +
-                            std::to_string(range_.hi) + "|" + std::to_string(fixed_.x) + std::to_string(fixed_.x_dot) +
-                            std::to_string(fixed_.theta) + std::to_string(fixed_.theta_dot);
+    const std::string key = policy_ + "|" + std::to_string(static_cast<int>(sweep_)) + "|" +
+                            std::to_string(points_) + "|" + std::to_string(horizon_) + "|" +
+                            std::to_string(gamma_) + "|" + std::to_string(range_.lo) + "|" +
+                            std::to_string(range_.hi) + "|" + std::to_string(fixed_.x) +
+                            std::to_string(fixed_.x_dot) + std::to_string(fixed_.theta) +
+                            std::to_string(fixed_.theta_dot);
     if (key == computed_key_) return;
     computed_key_ = key;
     SliceSpec spec;
@@ -123,8 +129,10 @@ class QSlicePanel final : public Panel {
     opt.horizon = horizon_;
     opt.gamma = gamma_;
     std::unique_ptr<Policy> policy;
-    if (policy_ == "left") policy = std::make_unique<PushLeftPolicy>();
-    else policy = std::make_unique<AntiAnglePolicy>();
+    if (policy_ == "left")
+      policy = std::make_unique<PushLeftPolicy>();
+    else
+      policy = std::make_unique<AntiAnglePolicy>();
     const QValues q = ComputeQValues(*policy, starts, opt);
     spec_ = PlotSpec{};
     spec_.title = std::string("True Q of ") + policy_ + ", K = " + std::to_string(horizon_);

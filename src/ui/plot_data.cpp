@@ -16,22 +16,27 @@ Series MakeSeries(SeriesKind kind, std::string name, Color color) {
 }
 
 uint32_t Color::ToImU32() const {
-  auto to_byte = [](float v) { return static_cast<uint32_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  auto to_byte = [](float v) {
+    return static_cast<uint32_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+  };
   return to_byte(r) | (to_byte(g) << 8) | (to_byte(b) << 16) | (to_byte(a) << 24);
 }
 
 std::string Color::ToHex() const {
-  auto to_byte = [](float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  auto to_byte = [](float v) {
+    return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+  };
   char buf[8];
   std::snprintf(buf, sizeof(buf), "#%02x%02x%02x", to_byte(r), to_byte(g), to_byte(b));
   return buf;
 }
 
 Color CycleColor(int index) {
-  static const float kTab10[10][3] = {{0.122f, 0.467f, 0.706f}, {1.000f, 0.498f, 0.055f}, {0.173f, 0.627f, 0.173f},
-                                      {0.839f, 0.153f, 0.157f}, {0.580f, 0.404f, 0.741f}, {0.549f, 0.337f, 0.294f},
-                                      {0.890f, 0.467f, 0.761f}, {0.498f, 0.498f, 0.498f}, {0.737f, 0.741f, 0.133f},
-                                      {0.090f, 0.745f, 0.812f}};
+  static const float kTab10[10][3] = {{0.122f, 0.467f, 0.706f}, {1.000f, 0.498f, 0.055f},
+                                      {0.173f, 0.627f, 0.173f}, {0.839f, 0.153f, 0.157f},
+                                      {0.580f, 0.404f, 0.741f}, {0.549f, 0.337f, 0.294f},
+                                      {0.890f, 0.467f, 0.761f}, {0.498f, 0.498f, 0.498f},
+                                      {0.737f, 0.741f, 0.133f}, {0.090f, 0.745f, 0.812f}};
   const float* c = kTab10[((index % 10) + 10) % 10];
   return {c[0], c[1], c[2], 1};
 }
@@ -71,8 +76,12 @@ void DataRanges(const PlotSpec& spec, const std::set<std::string>& hidden, Range
         }
         for (const auto& g : s.groups) ys.insert(ys.end(), g.begin(), g.end());
         break;
-      case SeriesKind::kHLine: ys.push_back(s.value); break;
-      case SeriesKind::kVLine: xs.push_back(s.value); break;
+      case SeriesKind::kHLine:
+        ys.push_back(s.value);
+        break;
+      case SeriesKind::kVLine:
+        xs.push_back(s.value);
+        break;
       case SeriesKind::kHeatmap:
         xs.push_back(s.grid_x.lo);
         xs.push_back(s.grid_x.hi);
@@ -82,9 +91,9 @@ void DataRanges(const PlotSpec& spec, const std::set<std::string>& hidden, Range
     }
   }
   // heat maps and boxes fill their extent exactly; curves get 5 % padding
-  bool tight = !spec.series.empty() && std::all_of(spec.series.begin(), spec.series.end(), [](const Series& s) {
-    return s.kind == SeriesKind::kHeatmap;
-  });
+  bool tight = !spec.series.empty() &&
+               std::all_of(spec.series.begin(), spec.series.end(),
+                           [](const Series& s) { return s.kind == SeriesKind::kHeatmap; });
   *x = FitRange(xs, spec.x.scale, tight ? 0.0 : 0.05);
   *y = FitRange(ys, spec.y.scale, tight ? 0.0 : 0.05);
 }

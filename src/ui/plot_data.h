@@ -17,8 +17,8 @@ namespace qscope::ui {
 // Straight (non-premultiplied) RGBA, 0..1.
 struct Color {
   float r = 0, g = 0, b = 0, a = 1;
-  uint32_t ToImU32() const;  // ImGui's IM_COL32 packing (R in the low byte)
-  std::string ToHex() const; // "#rrggbb" for SVG
+  uint32_t ToImU32() const;   // ImGui's IM_COL32 packing (R in the low byte)
+  std::string ToHex() const;  // "#rrggbb" for SVG
 };
 
 // The default colour cycle (matplotlib's tab10).
@@ -38,10 +38,11 @@ enum class Marker { kNone, kCircle, kSquare, kDiamond, kTriangle, kCross, kPlus 
 
 struct Series {
   SeriesKind kind = SeriesKind::kLine;
-  std::string name;          // legend entry (and CSV column); empty: not in the legend
+  std::string name;  // legend entry (and CSV column); empty: not in the legend
   Color color;
-  float line_width = 1.5f;   // pixels at UI scale 1
-  Marker marker = Marker::kNone;  // on kLine: drawn at every (decimated) point; kScatter: default circle
+  float line_width = 1.5f;  // pixels at UI scale 1
+  Marker marker =
+      Marker::kNone;         // on kLine: drawn at every (decimated) point; kScatter: default circle
   float marker_size = 2.5f;  // radius in pixels at UI scale 1
   bool dashed = false;       // reference lines
 

@@ -11,7 +11,8 @@
 namespace qscope::ui {
 
 // An SVG document of `width` x `height` pixels (font 12 px at 640 wide, scaled with width).
-std::string PlotToSvg(const PlotSpec& spec, const PlotState& state, int width = 640, int height = 400);
+std::string PlotToSvg(const PlotSpec& spec, const PlotState& state, int width = 640,
+                      int height = 400);
 
 // CSV with the header "series,kind,i,x,y,value":
 //   line/scatter: x, y;  band: x, y = lower, value = upper;  boxes: x = position, y = sample;

@@ -14,7 +14,9 @@ double AxisForward(double v, AxisScale scale) {
   return v > 0 ? std::log10(v) : std::numeric_limits<double>::quiet_NaN();
 }
 
-double AxisInverse(double t, AxisScale scale) { return scale == AxisScale::kLinear ? t : std::pow(10.0, t); }
+double AxisInverse(double t, AxisScale scale) {
+  return scale == AxisScale::kLinear ? t : std::pow(10.0, t);
+}
 
 double AxisMap::ToPixel(double v) const {
   const double a = AxisForward(range.lo, scale), b = AxisForward(range.hi, scale);
@@ -110,7 +112,10 @@ std::vector<std::vector<Vec2f>> DecimateLine(const double* xs, const double* ys,
   auto flush_col = [&] {
     if (!have_col) return;
     // emit distinct points of the column in their original order
-    struct P { size_t i; Vec2f p; };
+    struct P {
+      size_t i;
+      Vec2f p;
+    };
     P ps[4] = {{i_first, first}, {i_min, mn}, {i_max, mx}, {i_last, last}};
     std::sort(ps, ps + 4, [](const P& a, const P& b) { return a.i < b.i; });
     size_t prev = SIZE_MAX;
@@ -133,11 +138,18 @@ std::vector<std::vector<Vec2f>> DecimateLine(const double* xs, const double* ys,
       continue;
     }
     // clamp far-away values so float conversion stays exact enough (ImGui uses float)
-    const Vec2f p{static_cast<float>(std::clamp(px, -1e6, 1e6)), static_cast<float>(std::clamp(py, -1e6, 1e6))};
+    const Vec2f p{static_cast<float>(std::clamp(px, -1e6, 1e6)),
+                  static_cast<float>(std::clamp(py, -1e6, 1e6))};
     const long c = static_cast<long>(std::floor(p.x));
     if (have_col && c == col) {
-      if (p.y < mn.y) { mn = p; i_min = i; }
-      if (p.y > mx.y) { mx = p; i_max = i; }
+      if (p.y < mn.y) {
+        mn = p;
+        i_min = i;
+      }
+      if (p.y > mx.y) {
+        mx = p;
+        i_max = i;
+      }
       last = p;
       i_last = i;
     } else {
@@ -152,8 +164,9 @@ std::vector<std::vector<Vec2f>> DecimateLine(const double* xs, const double* ys,
   return pieces;
 }
 
-std::vector<std::vector<BandColumn>> DecimateBand(const double* xs, const double* lo, const double* hi,
-                                                  size_t n, const AxisMap& xm, const AxisMap& ym) {
+std::vector<std::vector<BandColumn>> DecimateBand(const double* xs, const double* lo,
+                                                  const double* hi, size_t n, const AxisMap& xm,
+                                                  const AxisMap& ym) {
   std::vector<std::vector<BandColumn>> pieces;
   std::vector<BandColumn> cur;
   long col = 0;
@@ -206,7 +219,8 @@ double Percentile(const std::vector<double>& sorted, double p) {
 }
 
 BoxStats ComputeBoxStats(std::vector<double> values) {
-  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return std::isnan(v); }), values.end());
+  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return std::isnan(v); }),
+               values.end());
   BoxStats s;
   s.count = values.size();
   if (values.empty()) {
@@ -222,10 +236,16 @@ BoxStats ComputeBoxStats(std::vector<double> values) {
   s.whisker_lo = s.q1;
   s.whisker_hi = s.q3;
   for (double v : values) {
-    if (v >= lo_fence) { s.whisker_lo = std::min(v, s.q1); break; }
+    if (v >= lo_fence) {
+      s.whisker_lo = std::min(v, s.q1);
+      break;
+    }
   }
   for (auto it = values.rbegin(); it != values.rend(); ++it) {
-    if (*it <= hi_fence) { s.whisker_hi = std::max(*it, s.q3); break; }
+    if (*it <= hi_fence) {
+      s.whisker_hi = std::max(*it, s.q3);
+      break;
+    }
   }
   for (double v : values) {
     if (v < lo_fence || v > hi_fence) s.outliers.push_back(v);
@@ -234,11 +254,12 @@ BoxStats ComputeBoxStats(std::vector<double> values) {
 }
 
 Range ZoomRange(Range r, double anchor, double factor, AxisScale scale) {
-  const double a = AxisForward(r.lo, scale), b = AxisForward(r.hi, scale), c = AxisForward(anchor, scale);
+  const double a = AxisForward(r.lo, scale), b = AxisForward(r.hi, scale),
+               c = AxisForward(anchor, scale);
   if (!std::isfinite(c)) return r;
   Range out{AxisInverse(c + (a - c) * factor, scale), AxisInverse(c + (b - c) * factor, scale)};
   // keep at least a few ulps of span so repeated zooming cannot collapse the axis
-  if (!(out.hi - out.lo > 1e-12 * std::max(1.0, std::fabs(out.lo))) ) return r;
+  if (!(out.hi - out.lo > 1e-12 * std::max(1.0, std::fabs(out.lo)))) return r;
   return out;
 }
 
@@ -273,8 +294,8 @@ Range RangeFromPixels(const AxisMap& m, double p0, double p1) {
 
 double WheelZoomFactor(double notches) { return std::pow(0.8, notches); }
 
-size_t NearestPoint(const double* xs, const double* ys, size_t n, const AxisMap& xm, const AxisMap& ym,
-                    double px, double py, double* distance_px) {
+size_t NearestPoint(const double* xs, const double* ys, size_t n, const AxisMap& xm,
+                    const AxisMap& ym, double px, double py, double* distance_px) {
   size_t best = SIZE_MAX;
   double best_d2 = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < n; ++i) {

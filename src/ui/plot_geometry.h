@@ -63,8 +63,9 @@ std::vector<std::vector<Vec2f>> DecimateLine(const double* xs, const double* ys,
 struct BandColumn {
   float x = 0, y_top = 0, y_bottom = 0;
 };
-std::vector<std::vector<BandColumn>> DecimateBand(const double* xs, const double* lo, const double* hi,
-                                                  size_t n, const AxisMap& xm, const AxisMap& ym);
+std::vector<std::vector<BandColumn>> DecimateBand(const double* xs, const double* lo,
+                                                  const double* hi, size_t n, const AxisMap& xm,
+                                                  const AxisMap& ym);
 
 // Scatter decimation: keeps the first point of every occupied pixel (points outside the
 // `clip` rectangle [x0, x1] x [y0, y1] in pixels are dropped), in input order. Returns indices.
@@ -102,7 +103,7 @@ double WheelZoomFactor(double notches);
 
 // Index of the point nearest (in pixels) to (px, py) among finite points, or SIZE_MAX.
 // `distance_px` receives the distance.
-size_t NearestPoint(const double* xs, const double* ys, size_t n, const AxisMap& xm, const AxisMap& ym,
-                    double px, double py, double* distance_px);
+size_t NearestPoint(const double* xs, const double* ys, size_t n, const AxisMap& xm,
+                    const AxisMap& ym, double px, double py, double* distance_px);
 
 }  // namespace qscope::ui

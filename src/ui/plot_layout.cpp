@@ -16,8 +16,8 @@ std::vector<Tick> AxisTicks(Range r, AxisScale scale, int max_ticks) {
   return out;
 }
 
-PlotLayout ComputePlotLayout(const PlotSpec& spec, const PlotLimits& limits, float x0, float y0, float x1,
-                             float y1, float font_px, const MeasureText& measure) {
+PlotLayout ComputePlotLayout(const PlotSpec& spec, const PlotLimits& limits, float x0, float y0,
+                             float x1, float y1, float font_px, const MeasureText& measure) {
   PlotLayout L;
   L.x0 = x0;
   L.y0 = y0;
@@ -36,12 +36,14 @@ PlotLayout ComputePlotLayout(const PlotSpec& spec, const PlotLimits& limits, flo
   }
 
   const float top = y0 + pad + (spec.title.empty() ? 0 : std::round(1.3f * font_px) + pad);
-  const float bottom = y1 - pad - (spec.x.label.empty() ? 0 : font_px + pad) - font_px - L.tick_len - 2;
+  const float bottom =
+      y1 - pad - (spec.x.label.empty() ? 0 : font_px + pad) - font_px - L.tick_len - 2;
   const int max_y = std::max(2, static_cast<int>((bottom - top) / (2.2f * font_px)));
   L.yticks = AxisTicks(limits.y, spec.y.scale, max_y);
   float ylabel_w = 0;
   for (const Tick& t : L.yticks) ylabel_w = std::max(ylabel_w, measure(t.label));
-  const float left = x0 + pad + (spec.y.label.empty() ? 0 : font_px + pad) + ylabel_w + L.tick_len + 3;
+  const float left =
+      x0 + pad + (spec.y.label.empty() ? 0 : font_px + pad) + ylabel_w + L.tick_len + 3;
 
   // room for half of the last x tick label, which is centred on the right edge
   float right = x1 - std::max(pad, 1.6f * font_px);
@@ -69,13 +71,16 @@ PlotLayout ComputePlotLayout(const PlotSpec& spec, const PlotLimits& limits, flo
     L.xticks = AxisTicks(limits.x, spec.x.scale, max_x);
     float widest = 0;
     for (const Tick& t : L.xticks) widest = std::max(widest, measure(t.label));
-    const int fit = std::max(2, static_cast<int>((L.plot_x1 - L.plot_x0) / (widest + 1.5f * font_px)));
+    const int fit =
+        std::max(2, static_cast<int>((L.plot_x1 - L.plot_x0) / (widest + 1.5f * font_px)));
     if (fit >= static_cast<int>(L.xticks.size()) || max_x <= 2) break;
     max_x = std::max(2, fit);
   }
   if (L.has_colorbar) {
     const Series& h = spec.series[L.colorbar_series];
-    L.colorbar_map = AxisMap{HeatmapColorRange(h), h.color_log ? AxisScale::kLog : AxisScale::kLinear, L.plot_y1, L.plot_y0};
+    L.colorbar_map =
+        AxisMap{HeatmapColorRange(h), h.color_log ? AxisScale::kLog : AxisScale::kLinear, L.plot_y1,
+                L.plot_y0};
   }
   return L;
 }

@@ -21,7 +21,7 @@ struct Tick {
 };
 
 struct PlotLayout {
-  float x0 = 0, y0 = 0, x1 = 0, y1 = 0;                  // the whole plot (pixels)
+  float x0 = 0, y0 = 0, x1 = 0, y1 = 0;                      // the whole plot (pixels)
   float plot_x0 = 0, plot_y0 = 0, plot_x1 = 0, plot_y1 = 0;  // the data area
   float font_px = 16;
   float tick_len = 0;
@@ -34,8 +34,8 @@ struct PlotLayout {
   std::vector<Tick> colorbar_ticks;
 };
 
-PlotLayout ComputePlotLayout(const PlotSpec& spec, const PlotLimits& limits, float x0, float y0, float x1,
-                             float y1, float font_px, const MeasureText& measure);
+PlotLayout ComputePlotLayout(const PlotSpec& spec, const PlotLimits& limits, float x0, float y0,
+                             float x1, float y1, float font_px, const MeasureText& measure);
 
 // Ticks with labels for an axis (linear: nice numbers, log: decades).
 std::vector<Tick> AxisTicks(Range r, AxisScale scale, int max_ticks);

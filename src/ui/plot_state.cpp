@@ -21,7 +21,8 @@ nlohmann::json PlotStateToJson(const PlotState& s) {
   j["y"] = RangeJson(s.limits.y);
   j["hidden"] = nlohmann::json::array();
   for (const auto& h : s.hidden) j["hidden"].push_back(h);
-  if (s.magnifier) j["magnifier"] = {{"x", RangeJson(s.magnifier_rect.x)}, {"y", RangeJson(s.magnifier_rect.y)}};
+  if (s.magnifier)
+    j["magnifier"] = {{"x", RangeJson(s.magnifier_rect.x)}, {"y", RangeJson(s.magnifier_rect.y)}};
   j["crosshair"] = s.crosshair;
   return j;
 }

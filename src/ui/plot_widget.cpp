@@ -53,8 +53,9 @@ uint64_t Fingerprint(const Series& s, Range cr) {
 }
 
 // The colormapped texture of a grid, redone only when the data changed.
-render::HeatmapTexture& HeatTexture(ImGuiID imgui_key, const std::vector<float>& grid, int nx, int ny, Range cr,
-                                    render::Colormap map, bool log_scale, const Series* fp_source) {
+render::HeatmapTexture& HeatTexture(ImGuiID imgui_key, const std::vector<float>& grid, int nx,
+                                    int ny, Range cr, render::Colormap map, bool log_scale,
+                                    const Series* fp_source) {
   // textures belong to one GL context: the key includes it
   HeatCache& c = HeatCaches()[(render::CurrentContextId() << 32) ^ imgui_key];
   Series tmp;
@@ -81,12 +82,17 @@ ImU32 WithAlpha(const Color& c, float a) { return Color{c.r, c.g, c.b, c.a * a}.
 
 void DrawMarker(ImDrawList* dl, ImVec2 p, Marker m, float r, ImU32 col) {
   switch (m) {
-    case Marker::kNone: break;
-    case Marker::kCircle: dl->AddCircleFilled(p, r, col, r < 3 ? 8 : 12); break;
-    case Marker::kSquare: dl->AddRectFilled(ImVec2(p.x - r, p.y - r), ImVec2(p.x + r, p.y + r), col); break;
+    case Marker::kNone:
+      break;
+    case Marker::kCircle:
+      dl->AddCircleFilled(p, r, col, r < 3 ? 8 : 12);
+      break;
+    case Marker::kSquare:
+      dl->AddRectFilled(ImVec2(p.x - r, p.y - r), ImVec2(p.x + r, p.y + r), col);
+      break;
     case Marker::kDiamond:
-      dl->AddQuadFilled(ImVec2(p.x, p.y - r * 1.3f), ImVec2(p.x + r * 1.3f, p.y), ImVec2(p.x, p.y + r * 1.3f),
-                        ImVec2(p.x - r * 1.3f, p.y), col);
+      dl->AddQuadFilled(ImVec2(p.x, p.y - r * 1.3f), ImVec2(p.x + r * 1.3f, p.y),
+                        ImVec2(p.x, p.y + r * 1.3f), ImVec2(p.x - r * 1.3f, p.y), col);
       break;
     case Marker::kTriangle:
       dl->AddTriangleFilled(ImVec2(p.x, p.y - r * 1.3f), ImVec2(p.x + r * 1.2f, p.y + r * 0.8f),
@@ -130,11 +136,13 @@ void AddVerticalText(ImDrawList* dl, ImVec2 center, ImU32 col, const char* text)
   dl->PopClipRect();
 }
 
-bool Visible(const Series& s, const PlotState& st) { return s.name.empty() || !st.hidden.count(s.name); }
+bool Visible(const Series& s, const PlotState& st) {
+  return s.name.empty() || !st.hidden.count(s.name);
+}
 
 // ---- series ----
-void DrawSeries(ImDrawList* dl, const PlotSpec& spec, const PlotState& st, const PlotLayout& L, float scale,
-                ImGuiID id) {
+void DrawSeries(ImDrawList* dl, const PlotSpec& spec, const PlotState& st, const PlotLayout& L,
+                float scale, ImGuiID id) {
   const AxisMap& xm = L.xm;
   const AxisMap& ym = L.ym;
   for (size_t si = 0; si < spec.series.size(); ++si) {
@@ -145,12 +153,15 @@ void DrawSeries(ImDrawList* dl, const PlotSpec& spec, const PlotState& st, const
       case SeriesKind::kHeatmap: {
         if (s.nx <= 0 || s.ny <= 0) break;
         const Range cr = HeatmapColorRange(s);
-        render::HeatmapTexture& tex =
-            HeatTexture(id + static_cast<ImGuiID>(si) * 7919u, s.grid, s.nx, s.ny, cr, s.colormap, s.color_log, &s);
-        const float px0 = static_cast<float>(xm.ToPixel(s.grid_x.lo)), px1 = static_cast<float>(xm.ToPixel(s.grid_x.hi));
-        const float py0 = static_cast<float>(ym.ToPixel(s.grid_y.hi)), py1 = static_cast<float>(ym.ToPixel(s.grid_y.lo));
+        render::HeatmapTexture& tex = HeatTexture(id + static_cast<ImGuiID>(si) * 7919u, s.grid,
+                                                  s.nx, s.ny, cr, s.colormap, s.color_log, &s);
+        const float px0 = static_cast<float>(xm.ToPixel(s.grid_x.lo)),
+                    px1 = static_cast<float>(xm.ToPixel(s.grid_x.hi));
+        const float py0 = static_cast<float>(ym.ToPixel(s.grid_y.hi)),
+                    py1 = static_cast<float>(ym.ToPixel(s.grid_y.lo));
         // the texture's row 0 is the lowest y: v = 1 at the top
-        dl->AddImage(tex.texture_id(), ImVec2(px0, py0), ImVec2(px1, py1), ImVec2(0, 1), ImVec2(1, 0));
+        dl->AddImage(tex.texture_id(), ImVec2(px0, py0), ImVec2(px1, py1), ImVec2(0, 1),
+                     ImVec2(1, 0));
         break;
       }
       case SeriesKind::kBand: {
@@ -160,7 +171,8 @@ void DrawSeries(ImDrawList* dl, const PlotSpec& spec, const PlotState& st, const
         const ImU32 fill = WithAlpha(s.color, 0.25f);
         for (const auto& piece : DecimateBand(s.x.data(), s.y.data(), s.y2.data(), n, xm, ym)) {
           if (piece.size() == 1) {
-            dl->AddRectFilled(ImVec2(piece[0].x, piece[0].y_top), ImVec2(piece[0].x + 1, piece[0].y_bottom), fill);
+            dl->AddRectFilled(ImVec2(piece[0].x, piece[0].y_top),
+                              ImVec2(piece[0].x + 1, piece[0].y_bottom), fill);
           }
           for (size_t i = 0; i + 1 < piece.size(); ++i) {
             const BandColumn& a = piece[i];
@@ -185,9 +197,11 @@ void DrawSeries(ImDrawList* dl, const PlotSpec& spec, const PlotState& st, const
           }
         }
         if (s.marker != Marker::kNone) {
-          for (size_t i : DecimateScatter(s.x.data(), s.y.data(), n, xm, ym, L.plot_x0 - 10, L.plot_y0 - 10,
-                                          L.plot_x1 + 10, L.plot_y1 + 10)) {
-            DrawMarker(dl, ImVec2(static_cast<float>(xm.ToPixel(s.x[i])), static_cast<float>(ym.ToPixel(s.y[i]))),
+          for (size_t i : DecimateScatter(s.x.data(), s.y.data(), n, xm, ym, L.plot_x0 - 10,
+                                          L.plot_y0 - 10, L.plot_x1 + 10, L.plot_y1 + 10)) {
+            DrawMarker(dl,
+                       ImVec2(static_cast<float>(xm.ToPixel(s.x[i])),
+                              static_cast<float>(ym.ToPixel(s.y[i]))),
                        s.marker, s.marker_size * scale, col);
           }
         }
@@ -201,10 +215,12 @@ void DrawSeries(ImDrawList* dl, const PlotSpec& spec, const PlotState& st, const
         // third of the triangles (llvmpipe's cost is per triangle); large ones keep it
         const ImDrawListFlags flags = dl->Flags;
         if (r < 4) dl->Flags &= ~ImDrawListFlags_AntiAliasedFill;
-        for (size_t i : DecimateScatter(s.x.data(), s.y.data(), n, xm, ym, L.plot_x0 - r, L.plot_y0 - r,
-                                        L.plot_x1 + r, L.plot_y1 + r)) {
-          DrawMarker(dl, ImVec2(static_cast<float>(xm.ToPixel(s.x[i])), static_cast<float>(ym.ToPixel(s.y[i]))), m, r,
-                     col);
+        for (size_t i : DecimateScatter(s.x.data(), s.y.data(), n, xm, ym, L.plot_x0 - r,
+                                        L.plot_y0 - r, L.plot_x1 + r, L.plot_y1 + r)) {
+          DrawMarker(dl,
+                     ImVec2(static_cast<float>(xm.ToPixel(s.x[i])),
+                            static_cast<float>(ym.ToPixel(s.y[i]))),
+                     m, r, col);
         }
         dl->Flags = flags;
         break;
@@ -231,20 +247,27 @@ void DrawSeries(ImDrawList* dl, const PlotSpec& spec, const PlotState& st, const
           const float ym_px = std::floor(Y(b.median));
           dl->AddRectFilled(ImVec2(xl, ym_px - std::max(1.0f, std::round(scale)) + 1),
                             ImVec2(xr, ym_px + std::max(1.0f, std::round(scale))), dark);
-          for (double o : b.outliers) dl->AddCircle(ImVec2(xc, Y(o)), 2.5f * scale, col, 10, 1.0f * scale);
+          for (double o : b.outliers)
+            dl->AddCircle(ImVec2(xc, Y(o)), 2.5f * scale, col, 10, 1.0f * scale);
         }
         break;
       }
       case SeriesKind::kHLine: {
         const float y = static_cast<float>(ym.ToPixel(s.value));
-        if (s.dashed) DashedLine(dl, ImVec2(L.plot_x0, y), ImVec2(L.plot_x1, y), col, s.line_width * scale, 6 * scale);
-        else dl->AddLine(ImVec2(L.plot_x0, y), ImVec2(L.plot_x1, y), col, s.line_width * scale);
+        if (s.dashed)
+          DashedLine(dl, ImVec2(L.plot_x0, y), ImVec2(L.plot_x1, y), col, s.line_width * scale,
+                     6 * scale);
+        else
+          dl->AddLine(ImVec2(L.plot_x0, y), ImVec2(L.plot_x1, y), col, s.line_width * scale);
         break;
       }
       case SeriesKind::kVLine: {
         const float x = static_cast<float>(xm.ToPixel(s.value));
-        if (s.dashed) DashedLine(dl, ImVec2(x, L.plot_y0), ImVec2(x, L.plot_y1), col, s.line_width * scale, 6 * scale);
-        else dl->AddLine(ImVec2(x, L.plot_y0), ImVec2(x, L.plot_y1), col, s.line_width * scale);
+        if (s.dashed)
+          DashedLine(dl, ImVec2(x, L.plot_y0), ImVec2(x, L.plot_y1), col, s.line_width * scale,
+                     6 * scale);
+        else
+          dl->AddLine(ImVec2(x, L.plot_y0), ImVec2(x, L.plot_y1), col, s.line_width * scale);
         break;
       }
     }
@@ -281,14 +304,16 @@ std::vector<LegendRow> LegendRows(const PlotSpec& spec, const PlotLayout& L) {
   return rows;
 }
 
-void DrawLegend(ImDrawList* dl, const PlotSpec& spec, const PlotState& st, const std::vector<LegendRow>& rows,
-                const PlotLayout& L) {
+void DrawLegend(ImDrawList* dl, const PlotSpec& spec, const PlotState& st,
+                const std::vector<LegendRow>& rows, const PlotLayout& L) {
   if (rows.empty()) return;
   const float fs = L.font_px, pad = 0.4f * fs;
   dl->AddRectFilled(ImVec2(rows.front().min.x, rows.front().min.y - pad * 0.5f),
-                    ImVec2(rows.back().max.x, rows.back().max.y + pad * 0.5f), IM_COL32(255, 255, 255, 220), 3);
+                    ImVec2(rows.back().max.x, rows.back().max.y + pad * 0.5f),
+                    IM_COL32(255, 255, 255, 220), 3);
   dl->AddRect(ImVec2(rows.front().min.x, rows.front().min.y - pad * 0.5f),
-              ImVec2(rows.back().max.x, rows.back().max.y + pad * 0.5f), IM_COL32(180, 180, 180, 255), 3);
+              ImVec2(rows.back().max.x, rows.back().max.y + pad * 0.5f),
+              IM_COL32(180, 180, 180, 255), 3);
   for (const LegendRow& r : rows) {
     const Series& s = spec.series[r.series];
     const bool vis = Visible(s, st);
@@ -296,13 +321,22 @@ void DrawLegend(ImDrawList* dl, const PlotSpec& spec, const PlotState& st, const
     const float cy = (r.min.y + r.max.y) / 2;
     const float sx0 = r.min.x + pad, sx1 = sx0 + 1.5f * fs;
     switch (s.kind) {
-      case SeriesKind::kScatter: DrawMarker(dl, ImVec2((sx0 + sx1) / 2, cy), s.marker == Marker::kNone ? Marker::kCircle : s.marker, 0.25f * fs, col); break;
-      case SeriesKind::kBand: case SeriesKind::kBoxes: case SeriesKind::kHeatmap:
-        dl->AddRectFilled(ImVec2(sx0, cy - 0.3f * fs), ImVec2(sx1, cy + 0.3f * fs), vis ? WithAlpha(s.color, 0.4f) : col);
+      case SeriesKind::kScatter:
+        DrawMarker(dl, ImVec2((sx0 + sx1) / 2, cy),
+                   s.marker == Marker::kNone ? Marker::kCircle : s.marker, 0.25f * fs, col);
         break;
-      default: dl->AddLine(ImVec2(sx0, cy), ImVec2(sx1, cy), col, std::max(1.5f, s.line_width * fs / 16)); break;
+      case SeriesKind::kBand:
+      case SeriesKind::kBoxes:
+      case SeriesKind::kHeatmap:
+        dl->AddRectFilled(ImVec2(sx0, cy - 0.3f * fs), ImVec2(sx1, cy + 0.3f * fs),
+                          vis ? WithAlpha(s.color, 0.4f) : col);
+        break;
+      default:
+        dl->AddLine(ImVec2(sx0, cy), ImVec2(sx1, cy), col, std::max(1.5f, s.line_width * fs / 16));
+        break;
     }
-    dl->AddText(ImVec2(sx1 + pad, cy - fs / 2), vis ? IM_COL32(20, 20, 20, 255) : IM_COL32(160, 160, 160, 255), s.name.c_str());
+    dl->AddText(ImVec2(sx1 + pad, cy - fs / 2),
+                vis ? IM_COL32(20, 20, 20, 255) : IM_COL32(160, 160, 160, 255), s.name.c_str());
   }
 }
 
@@ -320,23 +354,27 @@ void DrawAxes(ImDrawList* dl, const PlotSpec& spec, const PlotLayout& L, ImFont*
     const float y = std::floor(static_cast<float>(L.ym.ToPixel(t.value))) + 0.5f;
     dl->AddLine(ImVec2(L.plot_x0 - L.tick_len, y), ImVec2(L.plot_x0, y), ink);
     const ImVec2 sz = ImGui::CalcTextSize(t.label.c_str());
-    dl->AddText(ImVec2(L.plot_x0 - L.tick_len - 3 - sz.x, std::round(y - sz.y / 2)), ink, t.label.c_str());
+    dl->AddText(ImVec2(L.plot_x0 - L.tick_len - 3 - sz.x, std::round(y - sz.y / 2)), ink,
+                t.label.c_str());
   }
   if (!spec.x.label.empty()) {
     const ImVec2 sz = ImGui::CalcTextSize(spec.x.label.c_str());
-    dl->AddText(ImVec2(std::round((L.plot_x0 + L.plot_x1 - sz.x) / 2), L.y1 - std::round(0.5f * fs) - sz.y), ink,
-                spec.x.label.c_str());
+    dl->AddText(
+        ImVec2(std::round((L.plot_x0 + L.plot_x1 - sz.x) / 2), L.y1 - std::round(0.5f * fs) - sz.y),
+        ink, spec.x.label.c_str());
   }
   if (!spec.y.label.empty()) {
-    AddVerticalText(dl, ImVec2(L.x0 + std::round(0.5f * fs) + fs / 2, (L.plot_y0 + L.plot_y1) / 2), ink,
-                    spec.y.label.c_str());
+    AddVerticalText(dl, ImVec2(L.x0 + std::round(0.5f * fs) + fs / 2, (L.plot_y0 + L.plot_y1) / 2),
+                    ink, spec.y.label.c_str());
   }
   if (!spec.title.empty()) {
     ImFont* f = title_font ? title_font : ImGui::GetFont();
     const float tfs = std::round(1.3f * fs);
     const ImVec2 sz = f->CalcTextSizeA(tfs, FLT_MAX, 0, spec.title.c_str());
-    dl->AddText(f, tfs, ImVec2(std::round((L.plot_x0 + L.plot_x1 - sz.x) / 2), L.y0 + std::round(0.5f * fs)), ink,
-                spec.title.c_str());
+    dl->AddText(
+        f, tfs,
+        ImVec2(std::round((L.plot_x0 + L.plot_x1 - sz.x) / 2), L.y0 + std::round(0.5f * fs)), ink,
+        spec.title.c_str());
   }
 }
 
@@ -348,13 +386,15 @@ void DrawColorbar(ImDrawList* dl, const PlotSpec& spec, const PlotLayout& L, ImG
   std::vector<float> ramp(256);
   for (int i = 0; i < 256; ++i) {
     const double t = i / 255.0;
-    ramp[i] = static_cast<float>(AxisInverse(AxisForward(cr.lo, L.colorbar_map.scale) +
-                                                 t * (AxisForward(cr.hi, L.colorbar_map.scale) - AxisForward(cr.lo, L.colorbar_map.scale)),
-                                             L.colorbar_map.scale));
+    ramp[i] = static_cast<float>(AxisInverse(
+        AxisForward(cr.lo, L.colorbar_map.scale) + t * (AxisForward(cr.hi, L.colorbar_map.scale) -
+                                                        AxisForward(cr.lo, L.colorbar_map.scale)),
+        L.colorbar_map.scale));
   }
-  render::HeatmapTexture& tex = HeatTexture(id ^ 0x9e3779b9u, ramp, 1, 256, cr, h.colormap, h.color_log, nullptr);
-  dl->AddImage(tex.texture_id(), ImVec2(L.colorbar_x0, L.plot_y0), ImVec2(L.colorbar_x1, L.plot_y1), ImVec2(0, 1),
-               ImVec2(1, 0));
+  render::HeatmapTexture& tex =
+      HeatTexture(id ^ 0x9e3779b9u, ramp, 1, 256, cr, h.colormap, h.color_log, nullptr);
+  dl->AddImage(tex.texture_id(), ImVec2(L.colorbar_x0, L.plot_y0), ImVec2(L.colorbar_x1, L.plot_y1),
+               ImVec2(0, 1), ImVec2(1, 0));
   const ImU32 ink = IM_COL32(30, 30, 30, 255);
   dl->AddRect(ImVec2(L.colorbar_x0, L.plot_y0), ImVec2(L.colorbar_x1 + 1, L.plot_y1 + 1), ink);
   float widest = 0;
@@ -363,12 +403,15 @@ void DrawColorbar(ImDrawList* dl, const PlotSpec& spec, const PlotLayout& L, ImG
     dl->AddLine(ImVec2(L.colorbar_x1, y), ImVec2(L.colorbar_x1 + L.tick_len, y), ink);
     const ImVec2 sz = ImGui::CalcTextSize(t.label.c_str());
     widest = std::max(widest, sz.x);
-    dl->AddText(ImVec2(L.colorbar_x1 + L.tick_len + 3, std::round(y - sz.y / 2)), ink, t.label.c_str());
+    dl->AddText(ImVec2(L.colorbar_x1 + L.tick_len + 3, std::round(y - sz.y / 2)), ink,
+                t.label.c_str());
   }
   if (!spec.colorbar_label.empty()) {
-    AddVerticalText(dl, ImVec2(L.colorbar_x1 + L.tick_len + 3 + widest + 0.5f * L.font_px + L.font_px / 2,
-                               (L.plot_y0 + L.plot_y1) / 2),
-                    ink, spec.colorbar_label.c_str());
+    AddVerticalText(
+        dl,
+        ImVec2(L.colorbar_x1 + L.tick_len + 3 + widest + 0.5f * L.font_px + L.font_px / 2,
+               (L.plot_y0 + L.plot_y1) / 2),
+        ink, spec.colorbar_label.c_str());
   }
 }
 
@@ -392,17 +435,21 @@ PlotResult DrawPlot(const char* id, const PlotSpec& spec, PlotState* st, ImVec2 
   const float fs = ImGui::GetFontSize();
   const float scale = fs / 16.0f;
   const MeasureText measure = [](const std::string& s) { return ImGui::CalcTextSize(s.c_str()).x; };
-  ImFont* title_font = ImGui::GetIO().Fonts->Fonts.Size > 1 ? ImGui::GetIO().Fonts->Fonts[1] : nullptr;
+  ImFont* title_font =
+      ImGui::GetIO().Fonts->Fonts.Size > 1 ? ImGui::GetIO().Fonts->Fonts[1] : nullptr;
 
   if (st->auto_fit) DataRanges(spec, st->hidden, &st->limits.x, &st->limits.y);
   if (!st->limits.x.Valid()) st->limits.x = {0, 1};
   if (!st->limits.y.Valid()) st->limits.y = {0, 1};
-  PlotLayout L = ComputePlotLayout(spec, st->limits, pos.x, pos.y, pos.x + size.x, pos.y + size.y, fs, measure);
+  PlotLayout L = ComputePlotLayout(spec, st->limits, pos.x, pos.y, pos.x + size.x, pos.y + size.y,
+                                   fs, measure);
 
   // ---- input ----
   ImGui::SetCursorScreenPos(ImVec2(L.plot_x0, L.plot_y0));
-  ImGui::InvisibleButton("##plot", ImVec2(std::max(1.0f, L.plot_x1 - L.plot_x0), std::max(1.0f, L.plot_y1 - L.plot_y0)),
-                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+  ImGui::InvisibleButton(
+      "##plot",
+      ImVec2(std::max(1.0f, L.plot_x1 - L.plot_x0), std::max(1.0f, L.plot_y1 - L.plot_y0)),
+      ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
   const bool hovered = ImGui::IsItemHovered();
   const bool active = ImGui::IsItemActive();
   res.hovered = hovered;
@@ -412,15 +459,19 @@ PlotResult DrawPlot(const char* id, const PlotSpec& spec, PlotState* st, ImVec2 
   const std::vector<LegendRow> legend = LegendRows(spec, L);
   const bool window_hovered = ImGui::IsWindowHovered();
 
-  auto in_rect = [&](ImVec2 a, ImVec2 b) { return mouse.x >= a.x && mouse.x < b.x && mouse.y >= a.y && mouse.y < b.y; };
+  auto in_rect = [&](ImVec2 a, ImVec2 b) {
+    return mouse.x >= a.x && mouse.x < b.x && mouse.y >= a.y && mouse.y < b.y;
+  };
   auto mag_px = [&](const PlotLimits& m, ImVec2* a, ImVec2* b) {
     *a = ImVec2(static_cast<float>(L.xm.ToPixel(m.x.lo)), static_cast<float>(L.ym.ToPixel(m.y.hi)));
     *b = ImVec2(static_cast<float>(L.xm.ToPixel(m.x.hi)), static_cast<float>(L.ym.ToPixel(m.y.lo)));
   };
   if (st->magnifier && !st->magnifier_rect.x.Valid()) {
     // default: the middle tenth of the view
-    const double cx = (st->limits.x.lo + st->limits.x.hi) / 2, wx = (st->limits.x.hi - st->limits.x.lo) / 20;
-    const double cy = (st->limits.y.lo + st->limits.y.hi) / 2, wy = (st->limits.y.hi - st->limits.y.lo) / 10;
+    const double cx = (st->limits.x.lo + st->limits.x.hi) / 2,
+                 wx = (st->limits.x.hi - st->limits.x.lo) / 20;
+    const double cy = (st->limits.y.lo + st->limits.y.hi) / 2,
+                 wy = (st->limits.y.hi - st->limits.y.lo) / 10;
     st->magnifier_rect = {{cx - wx, cx + wx}, {cy - wy, cy + wy}};
   }
 
@@ -429,8 +480,10 @@ PlotResult DrawPlot(const char* id, const PlotSpec& spec, PlotState* st, ImVec2 
     for (const LegendRow& r : legend) {
       if (in_rect(r.min, r.max)) {
         const std::string& name = spec.series[r.series].name;
-        if (st->hidden.count(name)) st->hidden.erase(name);
-        else st->hidden.insert(name);
+        if (st->hidden.count(name))
+          st->hidden.erase(name);
+        else
+          st->hidden.insert(name);
         legend_click = true;
         res.view_changed = true;
       }
@@ -454,13 +507,16 @@ PlotResult DrawPlot(const char* id, const PlotSpec& spec, PlotState* st, ImVec2 
         ImVec2 a, b;
         mag_px(st->magnifier_rect, &a, &b);
         const float grip = 0.6f * fs;
-        if (std::fabs(mouse.x - b.x) < grip && std::fabs(mouse.y - b.y) < grip) in.mode = DragMode::kResizeMagnifier;
-        else if (in_rect(a, b)) in.mode = DragMode::kMoveMagnifier;
+        if (std::fabs(mouse.x - b.x) < grip && std::fabs(mouse.y - b.y) < grip)
+          in.mode = DragMode::kResizeMagnifier;
+        else if (in_rect(a, b))
+          in.mode = DragMode::kMoveMagnifier;
       }
     }
   }
   const ImVec2 d(mouse.x - in.start_mouse.x, mouse.y - in.start_mouse.y);
-  const double w_px = L.plot_x1 - L.plot_x0, h_px = L.plot_y0 - L.plot_y1;  // h negative: y grows down
+  const double w_px = L.plot_x1 - L.plot_x0,
+               h_px = L.plot_y0 - L.plot_y1;  // h negative: y grows down
   switch (in.mode) {
     case DragMode::kPan:
       if (ImGui::IsMouseDown(0)) {
@@ -488,7 +544,8 @@ PlotResult DrawPlot(const char* id, const PlotSpec& spec, PlotState* st, ImVec2 
           auto shift = [](Range r, Range view, double delta_px, double span_px, AxisScale sc) {
             const Range moved = PanRange(view, -delta_px, span_px, sc);
             const double t = AxisForward(moved.lo, sc) - AxisForward(view.lo, sc);
-            return Range{AxisInverse(AxisForward(r.lo, sc) + t, sc), AxisInverse(AxisForward(r.hi, sc) + t, sc)};
+            return Range{AxisInverse(AxisForward(r.lo, sc) + t, sc),
+                         AxisInverse(AxisForward(r.hi, sc) + t, sc)};
           };
           m.x = shift(m.x, in.start_limits.x, d.x, w_px, spec.x.scale);
           m.y = shift(m.y, in.start_limits.y, d.y, h_px, spec.y.scale);
@@ -518,25 +575,31 @@ PlotResult DrawPlot(const char* id, const PlotSpec& spec, PlotState* st, ImVec2 
         }
       }
       break;
-    case DragMode::kNone: break;
+    case DragMode::kNone:
+      break;
   }
   if (io.MouseWheel != 0 && window_hovered) {
     const double f = WheelZoomFactor(io.MouseWheel);
     const bool over_plot = hovered;
     const bool over_x = in_rect(ImVec2(L.plot_x0, L.plot_y1), ImVec2(L.plot_x1, L.y1));
     const bool over_y = in_rect(ImVec2(L.x0, L.plot_y0), ImVec2(L.plot_x0, L.plot_y1));
-    if (over_plot || over_x) st->limits.x = ZoomRange(st->limits.x, L.xm.FromPixel(mouse.x), f, spec.x.scale);
-    if (over_plot || over_y) st->limits.y = ZoomRange(st->limits.y, L.ym.FromPixel(mouse.y), f, spec.y.scale);
+    if (over_plot || over_x)
+      st->limits.x = ZoomRange(st->limits.x, L.xm.FromPixel(mouse.x), f, spec.x.scale);
+    if (over_plot || over_y)
+      st->limits.y = ZoomRange(st->limits.y, L.ym.FromPixel(mouse.y), f, spec.y.scale);
     if (over_plot || over_x || over_y) {
       st->auto_fit = false;
       res.view_changed = true;
     }
   }
-  if (res.view_changed) L = ComputePlotLayout(spec, st->limits, pos.x, pos.y, pos.x + size.x, pos.y + size.y, fs, measure);
+  if (res.view_changed)
+    L = ComputePlotLayout(spec, st->limits, pos.x, pos.y, pos.x + size.x, pos.y + size.y, fs,
+                          measure);
 
   // ---- drawing ----
   ImDrawList* dl = ImGui::GetWindowDrawList();
-  dl->AddRectFilled(ImVec2(L.plot_x0, L.plot_y0), ImVec2(L.plot_x1, L.plot_y1), IM_COL32(255, 255, 255, 255));
+  dl->AddRectFilled(ImVec2(L.plot_x0, L.plot_y0), ImVec2(L.plot_x1, L.plot_y1),
+                    IM_COL32(255, 255, 255, 255));
   dl->PushClipRect(ImVec2(L.plot_x0, L.plot_y0), ImVec2(L.plot_x1, L.plot_y1), true);
   const ImU32 grid = IM_COL32(232, 232, 232, 255);
   for (const Tick& t : L.xticks) {
@@ -567,10 +630,11 @@ PlotResult DrawPlot(const char* id, const PlotSpec& spec, PlotState* st, ImVec2 
     double best = 2.0 * fs;
     for (size_t si = 0; si < spec.series.size(); ++si) {
       const Series& s = spec.series[si];
-      if (!Visible(s, *st) || (s.kind != SeriesKind::kLine && s.kind != SeriesKind::kScatter)) continue;
+      if (!Visible(s, *st) || (s.kind != SeriesKind::kLine && s.kind != SeriesKind::kScatter))
+        continue;
       double dist = 0;
-      const size_t i = NearestPoint(s.x.data(), s.y.data(), std::min(s.x.size(), s.y.size()), L.xm, L.ym, mouse.x,
-                                    mouse.y, &dist);
+      const size_t i = NearestPoint(s.x.data(), s.y.data(), std::min(s.x.size(), s.y.size()), L.xm,
+                                    L.ym, mouse.x, mouse.y, &dist);
       if (i != SIZE_MAX && dist < best) {
         best = dist;
         res.hover_series = static_cast<int>(si);
@@ -584,13 +648,16 @@ PlotResult DrawPlot(const char* id, const PlotSpec& spec, PlotState* st, ImVec2 
   DrawLegend(dl, spec, *st, legend, L);
   if (hovered && st->crosshair && in.mode == DragMode::kNone) {
     ImGui::BeginTooltip();
-    ImGui::Text("x = %s   y = %s", FormatValue(L.xm.FromPixel(mouse.x)).c_str(), FormatValue(L.ym.FromPixel(mouse.y)).c_str());
+    ImGui::Text("x = %s   y = %s", FormatValue(L.xm.FromPixel(mouse.x)).c_str(),
+                FormatValue(L.ym.FromPixel(mouse.y)).c_str());
     if (res.hover_series >= 0) {
       const Series& s = spec.series[res.hover_series];
-      const ImVec2 p(static_cast<float>(L.xm.ToPixel(s.x[res.hover_index])), static_cast<float>(L.ym.ToPixel(s.y[res.hover_index])));
+      const ImVec2 p(static_cast<float>(L.xm.ToPixel(s.x[res.hover_index])),
+                     static_cast<float>(L.ym.ToPixel(s.y[res.hover_index])));
       dl->AddCircle(p, 4.0f * scale, IM_COL32(0, 0, 0, 255), 12, 1.5f * scale);
       ImGui::Text("%s [%zu]: (%s, %s)", s.name.empty() ? "series" : s.name.c_str(), res.hover_index,
-                  FormatValue(s.x[res.hover_index]).c_str(), FormatValue(s.y[res.hover_index]).c_str());
+                  FormatValue(s.x[res.hover_index]).c_str(),
+                  FormatValue(s.y[res.hover_index]).c_str());
     }
     ImGui::EndTooltip();
   }

@@ -19,16 +19,17 @@
 namespace qscope::ui {
 
 struct PlotResult {
-  PlotLayout layout;             // where everything went this frame (tests read pixels from it)
-  bool view_changed = false;     // the user panned, zoomed or fitted
+  PlotLayout layout;          // where everything went this frame (tests read pixels from it)
+  bool view_changed = false;  // the user panned, zoomed or fitted
   bool magnifier_changed = false;
   bool hovered = false;
-  int hover_series = -1;         // nearest series/point under the crosshair, or -1
+  int hover_series = -1;  // nearest series/point under the crosshair, or -1
   size_t hover_index = 0;
 };
 
 // Draws `spec` with the view `state` at the cursor, `size` pixels (<= 0: the available
 // width/height). Updates `state` from the mouse.
-PlotResult DrawPlot(const char* id, const PlotSpec& spec, PlotState* state, ImVec2 size = ImVec2(0, 0));
+PlotResult DrawPlot(const char* id, const PlotSpec& spec, PlotState* state,
+                    ImVec2 size = ImVec2(0, 0));
 
 }  // namespace qscope::ui

@@ -52,7 +52,8 @@ void CheckName(const JsonIn& in, const std::string& name) {
 
 }  // namespace
 
-std::vector<Shot> ExpandShots(const nlohmann::json& scene, const std::string& file, const std::string& default_name) {
+std::vector<Shot> ExpandShots(const nlohmann::json& scene, const std::string& file,
+                              const std::string& default_name) {
   const JsonIn in(scene, file);
   in.RequireObject();
   bool vectors = false;
@@ -108,7 +109,8 @@ std::vector<Shot> ExpandShots(const nlohmann::json& scene, const std::string& fi
   return shots;
 }
 
-std::vector<std::string> RenderSceneFile(const std::string& scene_file, const ShotOptions& options) {
+std::vector<std::string> RenderSceneFile(const std::string& scene_file,
+                                         const ShotOptions& options) {
   const nlohmann::json scene = ReadSceneFile(scene_file);
   std::string stem = scene_file.substr(scene_file.find_last_of('/') + 1);
   if (stem.size() > 5 && stem.substr(stem.size() - 5) == ".json") stem.resize(stem.size() - 5);
@@ -135,13 +137,15 @@ std::vector<std::string> RenderSceneFile(const std::string& scene_file, const Sh
     ctx.ui_scale = driver->ui_scale();
     auto draw = [&] { app.Draw(ctx); };
     for (int f = 0; f < options.max_busy_frames && (f == 0 || app.Busy()); ++f) driver->Frame(draw);
-    if (app.Busy()) throw render::RenderError(scene_file + ": shot " + shot.name + ": panels still busy after " +
-                                              std::to_string(options.max_busy_frames) + " frames");
+    if (app.Busy())
+      throw render::RenderError(scene_file + ": shot " + shot.name + ": panels still busy after " +
+                                std::to_string(options.max_busy_frames) + " frames");
     const std::string png = options.out_dir + "/" + shot.name + ".png";
     driver->Screenshot(draw, png, options.settle_frames);
     written.push_back(png);
     if (shot.vectors) {
-      for (const std::string& f : app.ExportPlots(options.out_dir, shot.name + "_")) written.push_back(f);
+      for (const std::string& f : app.ExportPlots(options.out_dir, shot.name + "_"))
+        written.push_back(f);
     }
   }
   return written;

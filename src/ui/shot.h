@@ -30,9 +30,9 @@ std::vector<Shot> ExpandShots(const nlohmann::json& scene, const std::string& fi
 
 struct ShotOptions {
   std::string out_dir = ".";
-  int width = 0, height = 0;  // > 0: override the scene's size
-  int settle_frames = 3;      // frames after the panels are no longer busy
-  int max_busy_frames = 2000; // give up waiting for background work after this many frames
+  int width = 0, height = 0;   // > 0: override the scene's size
+  int settle_frames = 3;       // frames after the panels are no longer busy
+  int max_busy_frames = 2000;  // give up waiting for background work after this many frames
 };
 
 // Renders every shot of the scene file to <out_dir>/<name>.png (and .svg/.csv with vectors).

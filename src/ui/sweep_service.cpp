@@ -1,10 +1,10 @@
 #include "ui/sweep_service.h"
 
-#include <algorithm>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 
 namespace qscope::ui {
@@ -15,7 +15,8 @@ std::shared_ptr<SweepResult> Merge(const SweepResult* old, const std::vector<int
                                    const QValues& add, size_t n) {
   std::vector<int> slot_old(n, -1), slot_add(n, -1);
   if (old) {
-    for (size_t j = 0; j < old->indices.size(); ++j) slot_old[old->indices[j]] = static_cast<int>(j);
+    for (size_t j = 0; j < old->indices.size(); ++j)
+      slot_old[old->indices[j]] = static_cast<int>(j);
   }
   for (size_t j = 0; j < add_indices.size(); ++j) slot_add[add_indices[j]] = static_cast<int>(j);
   auto r = std::make_shared<SweepResult>();
@@ -168,7 +169,8 @@ SweepStatus SweepService::Status(const std::string& channel) const {
   s.busy = c.has_request && !c.passes.empty();
   s.from_cache = c.from_cache;
   int64_t done = c.done_lanes_before;
-  if (running_channel_ == channel && running_generation_ == c.generation) done += running_lanes_.load();
+  if (running_channel_ == channel && running_generation_ == c.generation)
+    done += running_lanes_.load();
   s.progress = c.total_lanes > 0 ? std::min(1.0, static_cast<double>(done) / c.total_lanes) : 1.0;
   if (!s.busy) s.progress = 1.0;
   return s;

@@ -48,7 +48,7 @@ struct SweepResult {
   QValues q;                 // q.q_left[j] belongs to starts[indices[j]]
   bool full = false;
   int passes_done = 0;
-  double seconds = 0;        // compute time so far (sum of passes)
+  double seconds = 0;  // compute time so far (sum of passes)
 };
 
 struct SweepStatus {

@@ -1,6 +1,6 @@
 // The numeric subcommands end to end: outputs, reference agreement, and bad input.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 
 #include "store/atomic_file.h"
@@ -16,8 +16,10 @@ using qscope::test::TempDir;
 
 TEST_CASE("slice writes the reference anti-angle slice", "[cli][slice]") {
   TempDir dir;
-  const auto r = RunQscope("slice --policy anti-angle --sweep theta --points 1001 "
-                           "--fix x=0,x_dot=0,theta_dot=0 --out " + dir.File("s.csv"));
+  const auto r = RunQscope(
+      "slice --policy anti-angle --sweep theta --points 1001 "
+      "--fix x=0,x_dot=0,theta_dot=0 --out " +
+      dir.File("s.csv"));
   REQUIRE(r.exit_code == 0);
   const auto ours = ReadCsv(dir.File("s.csv"));
   const auto ref = ReadCsv(ReferencePath("qslice_antiangle_x0_xd0_td0.csv"));
@@ -32,11 +34,14 @@ TEST_CASE("slice writes the reference anti-angle slice", "[cli][slice]") {
 
 TEST_CASE("slice sweeps other variables, ranges and epsilon-greedy with errors", "[cli][slice]") {
   TempDir dir;
-  auto r = RunQscope("slice --policy left --sweep x_dot --points 11 --range -1:1 --fix x=0.5 "
-                     "--horizon 100 --gamma 0.9 --epsilon 0.1 --samples 4 --out " + dir.File("e.csv"));
+  auto r = RunQscope(
+      "slice --policy left --sweep x_dot --points 11 --range -1:1 --fix x=0.5 "
+      "--horizon 100 --gamma 0.9 --epsilon 0.1 --samples 4 --out " +
+      dir.File("e.csv"));
   REQUIRE(r.exit_code == 0);
   const auto csv = ReadCsv(dir.File("e.csv"));
-  REQUIRE(csv.names == std::vector<std::string>{"x_dot", "q_left", "q_right", "q_left_sem", "q_right_sem"});
+  REQUIRE(csv.names ==
+          std::vector<std::string>{"x_dot", "q_left", "q_right", "q_left_sem", "q_right_sem"});
   REQUIRE(csv.rows.size() == 11);
   CHECK(csv.rows.front()[0] == -1.0);
   CHECK(csv.rows.back()[0] == 1.0);
@@ -103,8 +108,9 @@ TEST_CASE("dataset: same seed gives the same bytes, in a loadable layout", "[cli
   REQUIRE(RunQscope("dataset --seed 3 --size 2000 --out " + dir.File("a")).exit_code == 0);
   REQUIRE(RunQscope("dataset --seed 3 --size 2000 --out " + dir.File("b")).exit_code == 0);
   REQUIRE(RunQscope("dataset --seed 4 --size 2000 --out " + dir.File("c")).exit_code == 0);
-  for (const char* f : {"states.npy", "actions.npy", "rewards.npy", "next_states.npy",
-                        "terminated.npy", "truncated.npy", "episodes.npy", "steps.npy", "dataset.json"}) {
+  for (const char* f :
+       {"states.npy", "actions.npy", "rewards.npy", "next_states.npy", "terminated.npy",
+        "truncated.npy", "episodes.npy", "steps.npy", "dataset.json"}) {
     INFO(f);
     CHECK(qscope::ReadFile(dir.File("a/") + f) == qscope::ReadFile(dir.File("b/") + f));
   }

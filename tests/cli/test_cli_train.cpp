@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::string kTiny =
-    " --dataset-size 400 --horizon 50 --eval-episodes 20 --eval-max-steps 300 --max-epochs 40 --quiet";
+    " --dataset-size 400 --horizon 50 --eval-episodes 20 --eval-max-steps 300 --max-epochs 40 "
+    "--quiet";
 
 // Every file under `a` equals the one under `b`; JSON compared without wall-clock "seconds".
 void RequireSameFiles(const std::string& a, const std::string& b) {
@@ -49,7 +50,8 @@ int CountFiles(const std::string& dir) {
 
 }  // namespace
 
-TEST_CASE("train: resume after interruption is bit-identical to an uninterrupted run", "[cli][train]") {
+TEST_CASE("train: resume after interruption is bit-identical to an uninterrupted run",
+          "[cli][train]") {
   TempDir dir;
   const std::string a = dir.File("a"), b = dir.File("b");
   auto r = RunQscope("train --algo bsf-real --iterations 4 --run " + a + kTiny);
@@ -59,7 +61,8 @@ TEST_CASE("train: resume after interruption is bit-identical to an uninterrupted
   // a kill -9 between its files would leave it
   r = RunQscope("train --algo bsf-real --iterations 4 --stop-after 2 --run " + b + kTiny);
   REQUIRE(r.exit_code == 0);
-  r = RunQscope("train --algo bsf-real --iterations 4 --stop-after 1 --run " + b + " --resume --threads 1" + kTiny);
+  r = RunQscope("train --algo bsf-real --iterations 4 --stop-after 1 --run " + b +
+                " --resume --threads 1" + kTiny);
   REQUIRE(r.exit_code == 0);
   fs::remove(b + "/iterations/0002/iteration.json");
   fs::remove(b + "/iterations/0002/val_curve.npy");
@@ -72,7 +75,8 @@ TEST_CASE("train: resume after interruption is bit-identical to an uninterrupted
   r = RunQscope("eval --run " + a + " --iteration 3 --episodes 5 --max-steps 100 --json");
   REQUIRE(r.exit_code == 0);
   CHECK(r.output.find("greedy-net") != std::string::npos);
-  r = RunQscope("slice --run " + a + " --iteration 1 --sweep theta --points 5 --horizon 20 --out " + dir.File("s.csv"));
+  r = RunQscope("slice --run " + a + " --iteration 1 --sweep theta --points 5 --horizon 20 --out " +
+                dir.File("s.csv"));
   REQUIRE(r.exit_code == 0);
 }
 
@@ -82,22 +86,29 @@ TEST_CASE("train with a learned model (bsf) and nfq run and resume", "[cli][trai
     const std::string a = dir.File(std::string(algo) + "a"), b = dir.File(std::string(algo) + "b");
     auto r = RunQscope(std::string("train --algo ") + algo + " --iterations 3 --run " + a + kTiny);
     REQUIRE(r.exit_code == 0);
-    r = RunQscope(std::string("train --algo ") + algo + " --iterations 3 --stop-after 1 --run " + b + kTiny);
+    r = RunQscope(std::string("train --algo ") + algo + " --iterations 3 --stop-after 1 --run " +
+                  b + kTiny);
     REQUIRE(r.exit_code == 0);
-    r = RunQscope(std::string("train --algo ") + algo + " --iterations 3 --resume --run " + b + kTiny);
+    r = RunQscope(std::string("train --algo ") + algo + " --iterations 3 --resume --run " + b +
+                  kTiny);
     REQUIRE(r.exit_code == 0);
     RequireSameFiles(a, b);
   }
   CHECK(fs::exists(dir.File("bsfa/model/model.json")));
   CHECK_FALSE(fs::exists(dir.File("nfqa/model")));
   // --warm-start is recorded in run.json and changes the fits after iteration 0 only
-  REQUIRE(RunQscope("train --algo nfq --iterations 3 --warm-start --run " + dir.File("warm") + kTiny).exit_code == 0);
+  REQUIRE(
+      RunQscope("train --algo nfq --iterations 3 --warm-start --run " + dir.File("warm") + kTiny)
+          .exit_code == 0);
   CHECK(ReadFile(dir.File("warm/run.json")).find("\"warm_start\": true") != std::string::npos);
-  CHECK(ReadFile(dir.File("warm/iterations/0000/net_w1.npy")) == ReadFile(dir.File("nfqa/iterations/0000/net_w1.npy")));
-  CHECK(ReadFile(dir.File("warm/iterations/0002/net_w1.npy")) != ReadFile(dir.File("nfqa/iterations/0002/net_w1.npy")));
+  CHECK(ReadFile(dir.File("warm/iterations/0000/net_w1.npy")) ==
+        ReadFile(dir.File("nfqa/iterations/0000/net_w1.npy")));
+  CHECK(ReadFile(dir.File("warm/iterations/0002/net_w1.npy")) !=
+        ReadFile(dir.File("nfqa/iterations/0002/net_w1.npy")));
 }
 
-TEST_CASE("train --seeds with shards and merge equals the single-machine study", "[cli][train][merge]") {
+TEST_CASE("train --seeds with shards and merge equals the single-machine study",
+          "[cli][train][merge]") {
   TempDir dir;
   const std::string common = " --algo nfq --iterations 2 --seeds 3-5" + kTiny;
   REQUIRE(RunQscope("train" + common + " --run " + dir.File("one")).exit_code == 0);
@@ -105,14 +116,16 @@ TEST_CASE("train --seeds with shards and merge equals the single-machine study",
   REQUIRE(RunQscope("train" + common + " --shard 2/2 --run " + dir.File("p2")).exit_code == 0);
   CHECK(fs::exists(dir.File("p1/seed_0003")));
   CHECK_FALSE(fs::exists(dir.File("p1/seed_0004")));
-  const auto r = RunQscope("merge --out " + dir.File("merged") + " " + dir.File("p2") + " " + dir.File("p1"));
+  const auto r =
+      RunQscope("merge --out " + dir.File("merged") + " " + dir.File("p2") + " " + dir.File("p1"));
   REQUIRE(r.exit_code == 0);
   RequireSameFiles(dir.File("one"), dir.File("merged"));
   RequireSameFiles(dir.File("merged"), dir.File("one"));
   CHECK(ReadFile(dir.File("merged/study.csv")).find("\n5,nfq,2,2,") != std::string::npos);
 }
 
-TEST_CASE("retrain shards + merge equal one retrain job, and retrain resumes", "[cli][retrain][merge]") {
+TEST_CASE("retrain shards + merge equal one retrain job, and retrain resumes",
+          "[cli][retrain][merge]") {
   TempDir dir;
   const std::string run = dir.File("run");
   REQUIRE(RunQscope("train --algo bsf-real --iterations 3 --run " + run + kTiny).exit_code == 0);
@@ -120,10 +133,16 @@ TEST_CASE("retrain shards + merge equal one retrain job, and retrain resumes", "
   fs::copy(run, dir.File("c1"), fs::copy_options::recursive);
   fs::copy(run, dir.File("c2"), fs::copy_options::recursive);
   fs::copy(run, dir.File("single"), fs::copy_options::recursive);
-  REQUIRE(RunQscope("retrain --run " + dir.File("single") + " --iterations 1-2 --seeds 3 --quiet").exit_code == 0);
-  REQUIRE(RunQscope("retrain --run " + dir.File("c1") + " --iterations 1-2 --seeds 3 --shard 1/2 --quiet").exit_code == 0);
-  REQUIRE(RunQscope("retrain --run " + dir.File("c2") + " --iterations 1-2 --seeds 3 --shard 2/2 --quiet").exit_code == 0);
-  auto r = RunQscope("merge --out " + dir.File("merged") + " " + dir.File("c1") + " " + dir.File("c2"));
+  REQUIRE(RunQscope("retrain --run " + dir.File("single") + " --iterations 1-2 --seeds 3 --quiet")
+              .exit_code == 0);
+  REQUIRE(RunQscope("retrain --run " + dir.File("c1") +
+                    " --iterations 1-2 --seeds 3 --shard 1/2 --quiet")
+              .exit_code == 0);
+  REQUIRE(RunQscope("retrain --run " + dir.File("c2") +
+                    " --iterations 1-2 --seeds 3 --shard 2/2 --quiet")
+              .exit_code == 0);
+  auto r =
+      RunQscope("merge --out " + dir.File("merged") + " " + dir.File("c1") + " " + dir.File("c2"));
   REQUIRE(r.exit_code == 0);
   CHECK(ReadFile(dir.File("merged/retrain.csv")) == ReadFile(dir.File("single/retrain.csv")));
   RequireSameFiles(dir.File("single/retrain"), dir.File("merged/retrain"));
@@ -133,7 +152,8 @@ TEST_CASE("retrain shards + merge equal one retrain job, and retrain resumes", "
   REQUIRE(r.exit_code == 0);
   CHECK(r.output.find("6 of 6 tasks already done") != std::string::npos);
   // a retrained net serves as a policy
-  r = RunQscope("eval --run " + dir.File("single") + " --iteration 2 --retrain-seed 1 --episodes 3 --max-steps 50");
+  r = RunQscope("eval --run " + dir.File("single") +
+                " --iteration 2 --retrain-seed 1 --episodes 3 --max-steps 50");
   CHECK(r.exit_code == 0);
 }
 

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "core/cartpole.h"
-#include "core/evaluate.h"
 #include "core/cartpole_step.h"
+#include "core/evaluate.h"
 #include "core/reward.h"
 #include "support/csv.h"
 
@@ -74,7 +74,8 @@ TEST_CASE("random-policy episodes match Gymnasium when chained", "[core][cartpol
   CHECK(mismatches == 0);
 }
 
-TEST_CASE("termination box uses strict inequalities at Gymnasium's thresholds", "[core][cartpole]") {
+TEST_CASE("termination box uses strict inequalities at Gymnasium's thresholds",
+          "[core][cartpole]") {
   CHECK(qscope::kThetaThreshold == 12 * 2 * 3.141592653589793 / 360);
   CHECK_FALSE(qscope::IsTerminal(2.4, 0.0));
   CHECK(qscope::IsTerminal(std::nextafter(2.4, 3.0), 0.0));

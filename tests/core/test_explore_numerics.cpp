@@ -28,7 +28,8 @@ QNetWeights SmallNet(uint64_t seed) {
 }
 }  // namespace
 
-TEST_CASE("FindLargestJumps lists the largest steps first, once per discontinuity", "[core][explore]") {
+TEST_CASE("FindLargestJumps lists the largest steps first, once per discontinuity",
+          "[core][explore]") {
   std::vector<double> xs, left, right;
   for (int i = 0; i < 100; ++i) {
     xs.push_back(i * 0.1);
@@ -74,7 +75,8 @@ TEST_CASE("RecordTrajectory returns the rollout's Q-value bit for bit", "[core][
   qo.horizon = 300;
   const auto net = std::make_shared<GreedyNetPolicy>(SmallNet(3));
   const AntiAnglePolicy anti;
-  for (const Policy* p : {static_cast<const Policy*>(&anti), static_cast<const Policy*>(net.get())}) {
+  for (const Policy* p :
+       {static_cast<const Policy*>(&anti), static_cast<const Policy*>(net.get())}) {
     const QValues q = ComputeQValues(*p, starts, qo);
     for (size_t i = 0; i < starts.size(); ++i) {
       for (int a = 0; a < 2; ++a) {
@@ -112,7 +114,8 @@ TEST_CASE("RecordTrajectory follows a stochastic rollout lane's stream", "[core]
   }
 }
 
-TEST_CASE("GridStarts rows are slices along x and GridValues picks the quantity", "[core][explore]") {
+TEST_CASE("GridStarts rows are slices along x and GridValues picks the quantity",
+          "[core][explore]") {
   GridSpec g;
   g.nx = 7;
   g.ny = 5;

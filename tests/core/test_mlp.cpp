@@ -106,7 +106,8 @@ TEST_CASE("glorot-uniform init: bounds, zero biases, same seed same bits", "[cor
   CHECK(a.w1().cwiseAbs().maxCoeff() > 0.8 * limit1);
 }
 
-TEST_CASE("fast Q-kernel agrees with the plain forward pass of an exported trained net", "[core][mlp]") {
+TEST_CASE("fast Q-kernel agrees with the plain forward pass of an exported trained net",
+          "[core][mlp]") {
   // a quick fit of a function with an action-dependent sign so the two actions differ
   const int n = 1500;
   Eigen::MatrixXf x = RandomInputs(5, n, 21);
@@ -132,7 +133,8 @@ TEST_CASE("fast Q-kernel agrees with the plain forward pass of an exported train
     st[k] = s(2, k);
     std_[k] = s(3, k);
   }
-  qscope::EvaluateQBothActions(q, m, sx.data(), sxd.data(), st.data(), std_.data(), q0.data(), q1.data());
+  qscope::EvaluateQBothActions(q, m, sx.data(), sxd.data(), st.data(), std_.data(), q0.data(),
+                               q1.data());
   std::vector<uint8_t> actions(m);
   qscope::GreedyActions(q, m, sx.data(), sxd.data(), st.data(), std_.data(), actions.data());
   Eigen::MatrixXf in(5, 2 * m);

@@ -70,7 +70,8 @@ TEST_CASE("NFQ targets: r + gamma max_a Q(s', a), r alone at terminal s'", "[cor
       CHECK(t[r] == f.data.reward[r]);
       continue;
     }
-    const double best = std::max(PlainQ(f.q, f.data.next_state[r], 0), PlainQ(f.q, f.data.next_state[r], 1));
+    const double best =
+        std::max(PlainQ(f.q, f.data.next_state[r], 0), PlainQ(f.q, f.data.next_state[r], 1));
     CHECK(t[r] == Approx(f.data.reward[r] + 0.99 * best).margin(1e-5));
   }
   CHECK(terminal > 10);
@@ -108,7 +109,8 @@ TEST_CASE("BSF-real-dyn targets match a naive rollout loop", "[core][nfq]") {
   CHECK(compared >= 30);
 }
 
-TEST_CASE("learned transition model predicts CartPole steps and rolls out like a naive loop", "[core][nfq][model]") {
+TEST_CASE("learned transition model predicts CartPole steps and rolls out like a naive loop",
+          "[core][nfq][model]") {
   const auto& f = Shared();
   FitOptions fo;
   fo.max_epochs = 60;
@@ -124,7 +126,8 @@ TEST_CASE("learned transition model predicts CartPole steps and rolls out like a
     const double pe[4] = {p.x, p.x_dot, p.theta, p.theta_dot};
     const CartPoleState& s = test.state[r];
     const CartPoleState& n = test.next_state[r];
-    const double d[4] = {n.x - s.x, n.x_dot - s.x_dot, n.theta - s.theta, n.theta_dot - s.theta_dot};
+    const double d[4] = {n.x - s.x, n.x_dot - s.x_dot, n.theta - s.theta,
+                         n.theta_dot - s.theta_dot};
     const double tr[4] = {n.x, n.x_dot, n.theta, n.theta_dot};
     for (int k = 0; k < 4; ++k) {
       err[k] += (pe[k] - tr[k]) * (pe[k] - tr[k]);
@@ -138,7 +141,8 @@ TEST_CASE("learned transition model predicts CartPole steps and rolls out like a
   // batched model rollouts == a naive loop over PredictNextState, bit for bit
   GreedyNetPolicy policy(f.q);
   std::vector<RolloutLane> lanes;
-  for (int r = 0; r < 700; r += 7) lanes.push_back({f.data.state[r], r % 3 == 0 ? -1 : (r % 3) - 1});
+  for (int r = 0; r < 700; r += 7)
+    lanes.push_back({f.data.state[r], r % 3 == 0 ? -1 : (r % 3) - 1});
   RolloutOptions ro;
   ro.horizon = 40;
   ro.gamma = 0.9;
@@ -154,7 +158,8 @@ TEST_CASE("learned transition model predicts CartPole steps and rolls out like a
     int steps = 0;
     bool term = false;
     for (int k = 0; k < ro.horizon; ++k) {
-      uint8_t a = lanes[l].first_action >= 0 && k == 0 ? static_cast<uint8_t>(lanes[l].first_action) : 0;
+      uint8_t a =
+          lanes[l].first_action >= 0 && k == 0 ? static_cast<uint8_t>(lanes[l].first_action) : 0;
       if (k > 0 || lanes[l].first_action < 0) {
         const Observation o = ToObservation(s);
         policy.Act({&o.x, &o.x_dot, &o.theta, &o.theta_dot, 1}, &a, nullptr);
@@ -180,8 +185,10 @@ TEST_CASE("learned transition model predicts CartPole steps and rolls out like a
   o.horizon = 30;
   const auto t = ComputeTargets(f.data, &f.q, &m, o);
   for (size_t r = 0; r < f.data.size(); ++r) {
-    if (f.data.terminated[r]) CHECK(t[r] == f.data.reward[r]);
-    else CHECK(t[r] > f.data.reward[r]);
+    if (f.data.terminated[r])
+      CHECK(t[r] == f.data.reward[r]);
+    else
+      CHECK(t[r] > f.data.reward[r]);
   }
   CHECK_THROWS(ComputeTargets(f.data, &f.q, nullptr, o));
 }

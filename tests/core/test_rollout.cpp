@@ -63,8 +63,9 @@ TEST_CASE("Q-slices of the simple policies match Gymnasium's within 1e-9", "[cor
     const char* file;
     std::shared_ptr<Policy> policy;
   };
-  for (const Case& c : {Case{"qslice_left_x0_xd0_td0.csv", std::make_shared<PushLeftPolicy>()},
-                        Case{"qslice_antiangle_x0_xd0_td0.csv", std::make_shared<AntiAnglePolicy>()}}) {
+  for (const Case& c :
+       {Case{"qslice_left_x0_xd0_td0.csv", std::make_shared<PushLeftPolicy>()},
+        Case{"qslice_antiangle_x0_xd0_td0.csv", std::make_shared<AntiAnglePolicy>()}}) {
     INFO(c.file);
     const auto csv = ReadCsv(ReferencePath(c.file));
     SliceSpec spec;
@@ -124,7 +125,8 @@ TEST_CASE("rollout results do not depend on the thread count", "[core][rollout]"
   for (size_t i = 0; i < head.size(); ++i) REQUIRE(SameBits(part.q_left[i], one.q_left[i]));
 }
 
-TEST_CASE("epsilon-greedy: epsilon 0 is the base policy, noise gives a standard error", "[core][policy]") {
+TEST_CASE("epsilon-greedy: epsilon 0 is the base policy, noise gives a standard error",
+          "[core][policy]") {
   auto base = std::make_shared<AntiAnglePolicy>();
   SliceSpec spec;
   spec.points = 101;
@@ -191,7 +193,8 @@ TEST_CASE("fast Q kernel agrees with the plain forward pass", "[core][qnet]") {
     }
     EvaluateQBothActions(net, n, x.data(), xd.data(), th.data(), thd.data(), q0.data(), q1.data());
     for (int i = 0; i < n; ++i) {
-      const float in0[5] = {x[i], xd[i], th[i], thd[i], 0}, in1[5] = {x[i], xd[i], th[i], thd[i], 1};
+      const float in0[5] = {x[i], xd[i], th[i], thd[i], 0},
+                  in1[5] = {x[i], xd[i], th[i], thd[i], 1};
       REQUIRE(q0[i] == Approx(EvaluateQPlain(net, in0)).margin(1e-5).epsilon(1e-5));
       REQUIRE(q1[i] == Approx(EvaluateQPlain(net, in1)).margin(1e-5).epsilon(1e-5));
     }

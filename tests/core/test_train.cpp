@@ -75,7 +75,8 @@ TEST_CASE("fit of a smooth function reaches validation MSE below 0.005", "[core]
   fo.max_epochs = 400;
   fo.seed = 2;
   const FitResult r = FitMlp(x, y, fo);
-  INFO("target variance " << var << ", best val MSE " << r.best_val << " after " << r.epochs << " epochs");
+  INFO("target variance " << var << ", best val MSE " << r.best_val << " after " << r.epochs
+                          << " epochs");
   CHECK(var > 0.3);
   CHECK(r.best_val < 0.005);  // ~1% of the target variance
   CHECK(r.val_curve.front() > 5 * r.best_val);
@@ -123,7 +124,8 @@ TEST_CASE("epoch cap is reported when hit", "[core][train]") {
   CHECK(r.train_curve.size() == 7);
 }
 
-TEST_CASE("fit: same seed same bits, other seed other bits, warm start starts from init", "[core][train]") {
+TEST_CASE("fit: same seed same bits, other seed other bits, warm start starts from init",
+          "[core][train]") {
   Eigen::MatrixXf x;
   Eigen::RowVectorXf y;
   SmoothProblem(800, 6, &x, &y);

@@ -66,7 +66,8 @@ TEST_CASE("SIMD rollouts agree with exact ones except near discontinuities", "[c
   s = ComputeQValues(policy, starts, simd_opt);
   int close = 0;
   for (size_t i = 0; i < starts.size(); ++i) {
-    close += std::abs(e.q_left[i] - s.q_left[i]) < 1e-6 && std::abs(e.q_right[i] - s.q_right[i]) < 1e-6;
+    close +=
+        std::abs(e.q_left[i] - s.q_left[i]) < 1e-6 && std::abs(e.q_right[i] - s.q_right[i]) < 1e-6;
   }
   CHECK(close >= 0.95 * starts.size());
 }

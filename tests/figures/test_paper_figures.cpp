@@ -52,7 +52,8 @@ TEST_CASE("jump statistics count and locate the jumps of both curves", "[figures
   CHECK(j.largest_at == Approx(2.5));
 }
 
-TEST_CASE("policy performance plot: line, crosses on the return scale, successful markers", "[figures]") {
+TEST_CASE("policy performance plot: line, crosses on the return scale, successful markers",
+          "[figures]") {
   const auto s = Series({100, 5000, 300}, {false, true, false});
   const ui::PlotSpec p = PolicyPerformancePlot(s, "t");
   REQUIRE(p.series.size() == 3);

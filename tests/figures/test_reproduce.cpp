@@ -1,7 +1,7 @@
 // The figure pipeline end to end on the tiny profile: every output exists, decodes, has the
 // stated size and real content, and the CSVs hold the plotted data.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <set>
 #include <sstream>
 
@@ -71,7 +71,8 @@ TEST_CASE("reproduce --profile tiny writes every figure, its vectors and results
   REQUIRE(again.exit_code == 0);
   CHECK(again.output.find("reused") != std::string::npos);
   const std::string results2 = qscope::ReadFile(dir.File("results.md"));
-  CHECK(results2.substr(0, results2.find("This invocation")) == results.substr(0, results.find("This invocation")));
+  CHECK(results2.substr(0, results2.find("This invocation")) ==
+        results.substr(0, results.find("This invocation")));
 }
 
 TEST_CASE("reproduce rejects bad input with exit 2", "[figures]") {

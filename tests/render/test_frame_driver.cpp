@@ -1,8 +1,8 @@
 // The frame driver: context, capture orientation and opacity, input one state change per frame,
 // change detection, resize, shaders and the heat-map pass.
-#include <catch2/catch.hpp>
 #include <imgui.h>
 
+#include <catch2/catch.hpp>
 #include <cstdlib>
 
 #include "render/frame_driver.h"
@@ -42,7 +42,9 @@ TEST_CASE("capture reports whether pixels changed", "[render]") {
   FrameDriver driver(64, 40);
   bool show = false;
   auto draw = [&] {
-    if (show) ImGui::GetBackgroundDrawList()->AddRectFilled(ImVec2(10, 20), ImVec2(14, 22), IM_COL32(0, 0, 0, 255));
+    if (show)
+      ImGui::GetBackgroundDrawList()->AddRectFilled(ImVec2(10, 20), ImVec2(14, 22),
+                                                    IM_COL32(0, 0, 0, 255));
   };
   driver.Frame(draw);
   CHECK(driver.Capture());  // first capture
@@ -121,8 +123,10 @@ TEST_CASE("heat-map pass maps values through the colormap, NaN transparent", "[r
   driver.Frame([&] {
     heat.Update(v, 2, 2, 0.0, 1.0, Colormap::kViridis);
     // draw with uv flipped so the highest y row is at the top
-    ImGui::GetBackgroundDrawList()->AddRectFilled(ImVec2(0, 0), ImVec2(64, 64), IM_COL32(255, 0, 255, 255));
-    ImGui::GetBackgroundDrawList()->AddImage(heat.texture_id(), ImVec2(0, 0), ImVec2(64, 64), ImVec2(0, 1), ImVec2(1, 0));
+    ImGui::GetBackgroundDrawList()->AddRectFilled(ImVec2(0, 0), ImVec2(64, 64),
+                                                  IM_COL32(255, 0, 255, 255));
+    ImGui::GetBackgroundDrawList()->AddImage(heat.texture_id(), ImVec2(0, 0), ImVec2(64, 64),
+                                             ImVec2(0, 1), ImVec2(1, 0));
   });
   driver.Capture();
   const RgbaImage& img = driver.image();

@@ -1,14 +1,13 @@
 // The remote display in-process: a RemoteDisplay serving the demo scene on a free loopback port,
 // driven by real libvncclient connections. One server at a time (ImGui's context is global).
-#include <catch2/catch.hpp>
-
 #include <rfb/keysym.h>
 #include <sys/stat.h>
 
 #include <atomic>
+#include <catch2/catch.hpp>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <chrono>
 #include <fstream>
 #include <memory>
 #include <thread>
@@ -37,7 +36,8 @@ struct TestServer {
     if (options.web_port != 0) options.web_port = -1;
     options.width = kW;
     options.height = kH;
-    options.verbose = std::getenv("QSCOPE_SERVE_VERBOSE") != nullptr;  // LibVNCServer's log on stderr
+    options.verbose =
+        std::getenv("QSCOPE_SERVE_VERBOSE") != nullptr;  // LibVNCServer's log on stderr
     display = std::make_unique<RemoteDisplay>(options, MakeDemoApp(state));
     thread = std::thread([this] {
       try {
@@ -63,16 +63,17 @@ std::string g_mismatch;  // the first difference SameAsServer saw, for failure m
 bool SameAsServer(const VncTestClient& c, const RemoteDisplay& d) {
   const render::RgbaImage img = d.Snapshot();
   if (img.width != c.width() || img.height != c.height()) {
-    g_mismatch = "size " + std::to_string(c.width()) + "x" + std::to_string(c.height()) + " vs server " +
-                 std::to_string(img.width) + "x" + std::to_string(img.height);
+    g_mismatch = "size " + std::to_string(c.width()) + "x" + std::to_string(c.height()) +
+                 " vs server " + std::to_string(img.width) + "x" + std::to_string(img.height);
     return false;
   }
   const std::vector<uint8_t> px = c.Pixels();
   for (size_t i = 0; i < px.size(); i += 4) {
-    if (px[i] != img.pixels[i] || px[i + 1] != img.pixels[i + 1] || px[i + 2] != img.pixels[i + 2]) {
+    if (px[i] != img.pixels[i] || px[i + 1] != img.pixels[i + 1] ||
+        px[i + 2] != img.pixels[i + 2]) {
       char buf[160];
-      std::snprintf(buf, sizeof buf, "pixel %zu: client %d,%d,%d server %d,%d,%d", i / 4, px[i], px[i + 1], px[i + 2],
-                    img.pixels[i], img.pixels[i + 1], img.pixels[i + 2]);
+      std::snprintf(buf, sizeof buf, "pixel %zu: client %d,%d,%d server %d,%d,%d", i / 4, px[i],
+                    px[i + 1], px[i + 2], img.pixels[i], img.pixels[i + 1], img.pixels[i + 2]);
       g_mismatch = buf;
       return false;
     }
@@ -81,11 +82,13 @@ bool SameAsServer(const VncTestClient& c, const RemoteDisplay& d) {
 }
 
 // Pumps `c` until its picture equals the served one; reports the last difference on failure.
-#define REQUIRE_SAME_AS_SERVER(c, server)                                                             \
-  do {                                                                                               \
-    const bool same_ = (c).PumpUntil([&] { return (c).updates_received() > 0 && SameAsServer((c), *(server).display); }, 10000); \
-    INFO(g_mismatch);                                                                                \
-    REQUIRE(same_);                                                                                  \
+#define REQUIRE_SAME_AS_SERVER(c, server)                                                   \
+  do {                                                                                      \
+    const bool same_ = (c).PumpUntil(                                                       \
+        [&] { return (c).updates_received() > 0 && SameAsServer((c), *(server).display); }, \
+        10000);                                                                             \
+    INFO(g_mismatch);                                                                       \
+    REQUIRE(same_);                                                                         \
   } while (0)
 
 bool WaitUntil(const std::function<bool()>& pred, int timeout_ms) {
@@ -108,7 +111,8 @@ uint32_t BarPixel(const VncTestClient& c, double fraction) {
 constexpr uint32_t kBarBlue = 40 << 16 | 110 << 8 | 200;
 constexpr uint32_t kBarGrey = 220 << 16 | 220 << 8 | 220;
 
-std::string WritePassword(const test::TempDir& dir, const std::string& name, const std::string& pw) {
+std::string WritePassword(const test::TempDir& dir, const std::string& name,
+                          const std::string& pw) {
   const std::string path = dir.File(name);
   std::ofstream(path) << pw << "\n";
   chmod(path.c_str(), 0600);
@@ -117,14 +121,16 @@ std::string WritePassword(const test::TempDir& dir, const std::string& name, con
 
 }  // namespace
 
-TEST_CASE("serve: a VNC client gets the first frame identical to the served framebuffer", "[serve]") {
+TEST_CASE("serve: a VNC client gets the first frame identical to the served framebuffer",
+          "[serve]") {
   TestServer server;
   REQUIRE(server.display->Ready());
   VncTestClient c;
   REQUIRE(c.Connect(server.port()));
   CHECK(c.width() == kW);
   CHECK(c.height() == kH);
-  const bool same = c.PumpUntil([&] { return c.updates_received() > 0 && SameAsServer(c, *server.display); }, 10000);
+  const bool same = c.PumpUntil(
+      [&] { return c.updates_received() > 0 && SameAsServer(c, *server.display); }, 10000);
   INFO(g_mismatch);
   REQUIRE(same);
   // the demo is really there: the bar shows value 0.25 (blue left of it, grey right of it)
@@ -142,7 +148,8 @@ TEST_CASE("serve: a click through VNC presses the button and the picture changes
   // the queue spreads them over two frames, so ImGui sees a click
   REQUIRE(c.Click(ButtonX(kW), ButtonY(kH)));
   REQUIRE(c.PumpUntil([&] { return server.state.clicks.load() == 1; }, 10000));
-  REQUIRE(c.PumpUntil([&] { return SameAsServer(c, *server.display) && c.Pixels() != before; }, 10000));
+  REQUIRE(
+      c.PumpUntil([&] { return SameAsServer(c, *server.display) && c.Pixels() != before; }, 10000));
   // three quick clicks: none lost
   for (int i = 0; i < 3; ++i) REQUIRE(c.Click(ButtonX(kW), ButtonY(kH)));
   REQUIRE(c.PumpUntil([&] { return server.state.clicks.load() == 4; }, 10000));
@@ -224,7 +231,8 @@ TEST_CASE("serve: view-only viewers cannot click and type or resize", "[serve]")
   viewer.Pump(800);
   CHECK(server.state.clicks.load() == 0);
   CHECK(server.state.value.load() == 0.25f);
-  CHECK(server.display->stats().frames_rendered == frames_before);  // nothing even reached the renderer
+  CHECK(server.display->stats().frames_rendered ==
+        frames_before);  // nothing even reached the renderer
   CHECK(server.display->stats().width == kW);
   CHECK(viewer.width() == kW);
   CHECK(viewer.Pixels() == before);
@@ -233,7 +241,8 @@ TEST_CASE("serve: view-only viewers cannot click and type or resize", "[serve]")
   REQUIRE(controller.PumpUntil([&] { return controller.updates_received() > 0; }, 10000));
   REQUIRE(controller.Click(ButtonX(kW), ButtonY(kH)));
   REQUIRE(controller.PumpUntil([&] { return server.state.clicks.load() == 1; }, 10000));
-  REQUIRE(viewer.PumpUntil([&] { return SameAsServer(viewer, *server.display) && viewer.Pixels() != before; }, 10000));
+  REQUIRE(viewer.PumpUntil(
+      [&] { return SameAsServer(viewer, *server.display) && viewer.Pixels() != before; }, 10000));
 }
 
 TEST_CASE("serve: an idle session renders nothing and sends nothing", "[serve]") {
@@ -253,7 +262,8 @@ TEST_CASE("serve: an idle session renders nothing and sends nothing", "[serve]")
   REQUIRE(c.PumpUntil([&] { return server.display->stats().frames_rendered > frames; }, 5000));
 }
 
-TEST_CASE("serve: a remote resize (SetDesktopSize) resizes the rendering for every viewer", "[serve]") {
+TEST_CASE("serve: a remote resize (SetDesktopSize) resizes the rendering for every viewer",
+          "[serve]") {
   TestServer server;
   VncTestClient a, b;
   REQUIRE(a.Connect(server.port()));
@@ -300,12 +310,14 @@ TEST_CASE("serve: the web server hands out noVNC and nothing outside it", "[serv
   TestServer server(o);
   REQUIRE(server.display->web_port() > 0);
   const std::string url = server.display->Url();
-  CHECK(url.find("http://127.0.0.1:" + std::to_string(server.display->web_port()) + "/vnc.html?") == 0);
+  CHECK(url.find("http://127.0.0.1:" + std::to_string(server.display->web_port()) + "/vnc.html?") ==
+        0);
   CHECK(url.find("port=" + std::to_string(server.port())) != std::string::npos);
   CHECK(url.find("resize=remote") != std::string::npos);
   auto get = [&](const std::string& path) {
-    const std::string cmd = "curl -s -o /dev/null -w '%{http_code} %{content_type}' --max-time 5 'http://127.0.0.1:" +
-                            std::to_string(server.display->web_port()) + path + "'";
+    const std::string cmd =
+        "curl -s -o /dev/null -w '%{http_code} %{content_type}' --max-time 5 'http://127.0.0.1:" +
+        std::to_string(server.display->web_port()) + path + "'";
     std::string out;
     if (FILE* p = popen(cmd.c_str(), "r")) {
       char buf[256];

@@ -4,8 +4,6 @@
 //
 // The soak runs QSCOPE_SERVE_SOAK_SECONDS seconds (default 20; the issue's full run is 60:
 // `QSCOPE_SERVE_SOAK_SECONDS=60 ./qscope_serve_tests "[soak]"`).
-#include <catch2/catch.hpp>
-
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
@@ -16,6 +14,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -208,13 +207,16 @@ TEST_CASE("serve cli: bad flags exit 2 with one line naming flag and value", "[s
   CHECK(r.output.find("--insecure") != std::string::npos);
 }
 
-TEST_CASE("serve cli: prints one working URL and stops cleanly on SIGTERM and SIGINT", "[serve][cli]") {
+TEST_CASE("serve cli: prints one working URL and stops cleanly on SIGTERM and SIGINT",
+          "[serve][cli]") {
   for (int sig : {SIGTERM, SIGINT}) {
     ServeProcess p({"--demo", "--port", "0", "--web-port", "0", "--size", "640x400"});
     std::smatch m;
-    p.WaitFor(std::regex("open (http://127\\.0\\.0\\.1:([0-9]+)/vnc\\.html\\?host=127\\.0\\.0\\.1&port=([0-9]+)"
-                         "&autoconnect=1&resize=remote\\S*)"),
-              60000, &m);
+    p.WaitFor(
+        std::regex(
+            "open (http://127\\.0\\.0\\.1:([0-9]+)/vnc\\.html\\?host=127\\.0\\.0\\.1&port=([0-9]+)"
+            "&autoconnect=1&resize=remote\\S*)"),
+        60000, &m);
     INFO(p.output());
     REQUIRE_FALSE(m.empty());
     const int vnc_port = std::stoi(m[3]);
@@ -227,8 +229,10 @@ TEST_CASE("serve cli: prints one working URL and stops cleanly on SIGTERM and SI
   }
 }
 
-TEST_CASE("serve cli: 8 churning clients and garbage senders do not disturb a steady viewer and RSS stays flat",
-          "[serve][soak]") {
+TEST_CASE(
+    "serve cli: 8 churning clients and garbage senders do not disturb a steady viewer and RSS "
+    "stays flat",
+    "[serve][soak]") {
   const char* env = std::getenv("QSCOPE_SERVE_SOAK_SECONDS");
   const int seconds = env ? std::max(5, std::atoi(env)) : 20;
   ServeProcess p({"--demo", "--port", "0", "--web-port", "-1", "--size", "640x400"});
@@ -245,8 +249,9 @@ TEST_CASE("serve cli: 8 churning clients and garbage senders do not disturb a st
       if (c.Connect(port)) {
         ++connects;
         switch (rng() % 3) {
-          case 0: break;  // gone right after the handshake, before any update
-          case 1:         // gone in the middle of the first update
+          case 0:
+            break;  // gone right after the handshake, before any update
+          case 1:   // gone in the middle of the first update
             c.Pump(static_cast<int>(rng() % 30));
             break;
           default:  // wait for a whole frame, wiggle the pointer, then go
@@ -312,10 +317,11 @@ TEST_CASE("serve cli: 8 churning clients and garbage senders do not disturb a st
   REQUIRE(late.PumpUntil([&] { return late.updates_received() > 0; }, 20000));
   late.Close();
 
-  WARN("soak " << seconds << " s: " << connects << " connections (" << first_frames << " waited for a frame), "
-               << garbage << " garbage senders, steady viewer " << clicks_ok << "/" << clicks_sent
-               << " clicks seen (" << click_retries << " retried); RSS " << rss_start << " kB after warm-up, " << rss_end << " kB at the end, max "
-               << rss_max << " kB; MB every ~5 s:" << rss_series.str());
+  WARN("soak " << seconds << " s: " << connects << " connections (" << first_frames
+               << " waited for a frame), " << garbage << " garbage senders, steady viewer "
+               << clicks_ok << "/" << clicks_sent << " clicks seen (" << click_retries
+               << " retried); RSS " << rss_start << " kB after warm-up, " << rss_end
+               << " kB at the end, max " << rss_max << " kB; MB every ~5 s:" << rss_series.str());
   CHECK(connects > 8 * seconds / 4);
   CHECK(garbage > seconds);
   CHECK(clicks_ok == clicks_sent);

@@ -1,9 +1,8 @@
 // Pure pieces of the remote display: option validation, keysym text.
-#include <catch2/catch.hpp>
-
 #include <rfb/keysym.h>
 #include <sys/stat.h>
 
+#include <catch2/catch.hpp>
 #include <fstream>
 
 #include "serve/keysym_text.h"
@@ -34,7 +33,8 @@ TEST_CASE("serve: size parsing", "[serve]") {
 
 TEST_CASE("serve: the loopback and password rules", "[serve]") {
   test::TempDir dir;
-  const std::string pw = dir.File("pw"), view = dir.File("view"), same = dir.File("same"), empty = dir.File("empty");
+  const std::string pw = dir.File("pw"), view = dir.File("view"), same = dir.File("same"),
+                    empty = dir.File("empty");
   std::ofstream(pw) << "longpassword\n";
   std::ofstream(view) << "viewonly\r\n";
   std::ofstream(same) << "longpass-but-same-prefix\n";

@@ -22,7 +22,8 @@ inline void QuietClientLog(const char*, ...) {}
 class VncTestClient {
  public:
   // encodings: lossless by default so pixels can be compared exactly with the server's.
-  explicit VncTestClient(std::string encodings = "zrle copyrect raw") : encodings_(std::move(encodings)) {
+  explicit VncTestClient(std::string encodings = "zrle copyrect raw")
+      : encodings_(std::move(encodings)) {
     rfbClientLog = QuietClientLog;
     rfbClientErr = QuietClientLog;
   }
@@ -78,9 +79,11 @@ class VncTestClient {
   bool Pump(int ms) {
     const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
     while (client_) {
-      const auto left = std::chrono::duration_cast<std::chrono::microseconds>(end - std::chrono::steady_clock::now());
+      const auto left = std::chrono::duration_cast<std::chrono::microseconds>(
+          end - std::chrono::steady_clock::now());
       if (left.count() <= 0) return true;
-      const int n = WaitForMessage(client_, static_cast<unsigned>(std::min<long>(left.count(), 50000)));
+      const int n =
+          WaitForMessage(client_, static_cast<unsigned>(std::min<long>(left.count(), 50000)));
       if (n < 0) return false;
       if (n > 0 && !HandleRFBServerMessage(client_)) return false;
       // libvncclient reads ahead into its own buffer; select() does not see those bytes
@@ -110,15 +113,20 @@ class VncTestClient {
   }
   // The framebuffer as RGBA bytes (alpha forced to 255).
   std::vector<uint8_t> Pixels() const {
-    std::vector<uint8_t> out(client_->frameBuffer, client_->frameBuffer + static_cast<size_t>(width()) * height() * 4);
+    std::vector<uint8_t> out(client_->frameBuffer,
+                             client_->frameBuffer + static_cast<size_t>(width()) * height() * 4);
     for (size_t i = 3; i < out.size(); i += 4) out[i] = 255;
     return out;
   }
 
   bool Pointer(int x, int y, int mask) { return SendPointerEvent(client_, x, y, mask); }
   bool Click(int x, int y) { return Pointer(x, y, 0) && Pointer(x, y, 1) && Pointer(x, y, 0); }
-  bool Key(uint32_t keysym, bool down) { return SendKeyEvent(client_, keysym, down ? TRUE : FALSE); }
-  bool RequestSize(int w, int h) { return SendExtDesktopSize(client_, static_cast<uint16_t>(w), static_cast<uint16_t>(h)); }
+  bool Key(uint32_t keysym, bool down) {
+    return SendKeyEvent(client_, keysym, down ? TRUE : FALSE);
+  }
+  bool RequestSize(int w, int h) {
+    return SendExtDesktopSize(client_, static_cast<uint16_t>(w), static_cast<uint16_t>(h));
+  }
 
   long updates_received() const { return updates_received_; }
   long rects_received() const { return rects_received_; }

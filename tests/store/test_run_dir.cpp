@@ -120,7 +120,8 @@ TEST_CASE("damaged run files give errors naming the file and the problem", "[sto
   }
   SECTION("foreign iteration.json") {
     WriteFileAtomic(it + "iteration.json", "{\"kind\": \"something-else\", \"format_version\": 1}");
-    RequireErrorNaming([&] { run.CountCompleteIterations(); }, "iterations/0000/iteration.json: not a qscope-iteration");
+    RequireErrorNaming([&] { run.CountCompleteIterations(); },
+                       "iterations/0000/iteration.json: not a qscope-iteration");
   }
   SECTION("truncated iteration.json") {
     const std::string text = ReadFile(it + "iteration.json");

@@ -13,8 +13,9 @@ inline void FullWindow(const std::function<void()>& body) {
   ImGui::SetNextWindowPos(ImVec2(0, 0));
   ImGui::SetNextWindowSize(size);
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
-  ImGui::Begin("test", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoScrollWithMouse |
-                                    ImGuiWindowFlags_NoSavedSettings);
+  ImGui::Begin("test", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoScrollWithMouse |
+                   ImGuiWindowFlags_NoSavedSettings);
   body();
   ImGui::End();
   ImGui::PopStyleVar();

@@ -1,7 +1,6 @@
 // The capture test: a known scene rendered and compared with a stored image, with a tolerance
 // (llvmpipe's anti-aliasing differs slightly between CPUs).
 #include <catch2/catch.hpp>
-
 #include <cstdlib>
 
 #include "render/frame_driver.h"
@@ -26,11 +25,14 @@ TEST_CASE("the reference scene matches the stored image", "[ui][reference]") {
   REQUIRE(ref.width == img.width);
   REQUIRE(ref.height == img.height);
   const render::ImageDiff d = render::CompareImages(img, ref, 48);
-  INFO("differing share " << d.fraction_differing << ", largest channel difference " << d.max_channel_difference);
+  INFO("differing share " << d.fraction_differing << ", largest channel difference "
+                          << d.max_channel_difference);
   CHECK(d.fraction_differing < 0.005);
   // and it is not trivially equal to something blank: a different scene differs
-  app.LoadScene(nlohmann::json::parse(R"({"size":[800,500],"panels":[{"type":"gallery","title_bar":false,
-      "state":{"plot":"all","points":2000,"seed":8}}]})"), "x");
+  app.LoadScene(
+      nlohmann::json::parse(R"({"size":[800,500],"panels":[{"type":"gallery","title_bar":false,
+      "state":{"plot":"all","points":2000,"seed":8}}]})"),
+      "x");
   driver.Settle([&] { app.Draw(ctx); }, 3);
   CHECK(render::CompareImages(driver.image(), ref, 48).fraction_differing > 0.001);
 }

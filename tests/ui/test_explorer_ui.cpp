@@ -19,7 +19,7 @@ using namespace qscope::ui;
 namespace {
 
 struct Explorer {
-  render::FrameDriver driver{render::FrameDriverOptions{.width = 1600, .height = 1000}};
+  render::FrameDriver driver{1600, 1000};
   ExplorerApp app{ExplorerOptions{.run_dir = "default", .num_threads = 2}};
 
   Explorer() {
@@ -59,7 +59,8 @@ struct Explorer {
 
 }  // namespace
 
-TEST_CASE("explorer: clicking the performance plot picks that iteration and arrows step", "[ui][explorer]") {
+TEST_CASE("explorer: clicking the performance plot picks that iteration and arrows step",
+          "[ui][explorer]") {
   Explorer e;
   const int n = e.s().run().num_iterations();
   const PlotLayout& L = e.Layout("performance");
@@ -81,7 +82,8 @@ TEST_CASE("explorer: clicking the performance plot picks that iteration and arro
   CHECK(e.s().slice().curves.xs.size() == 600);
 }
 
-TEST_CASE("explorer: dragging a held-variable slider moves the slice and recomputes", "[ui][explorer]") {
+TEST_CASE("explorer: dragging a held-variable slider moves the slice and recomputes",
+          "[ui][explorer]") {
   Explorer e;
   const auto r = e.Rect("fixed_x_dot");
   const std::string before = e.s().slice().key;
@@ -114,7 +116,8 @@ TEST_CASE("explorer: clicking a slice dot plays its episode", "[ui][explorer]") 
   CHECK(st.player_level == -1);
   const Trajectory& t = e.s().trajectory();
   REQUIRE(t.steps() > 0);
-  const double dot = st.player_action == 0 ? v.curves.q_left[st.player_index] : v.curves.q_right[st.player_index];
+  const double dot =
+      st.player_action == 0 ? v.curves.q_left[st.player_index] : v.curves.q_right[st.player_index];
   CHECK(t.discounted.back() == dot);
   // playing advances the step counter frame by frame; the play button pauses
   e.Run(4);
@@ -126,11 +129,13 @@ TEST_CASE("explorer: clicking a slice dot plays its episode", "[ui][explorer]") 
   }
 }
 
-TEST_CASE("explorer: find discontinuities, then a click on a jump nests the magnifier there", "[ui][explorer]") {
+TEST_CASE("explorer: find discontinuities, then a click on a jump nests the magnifier there",
+          "[ui][explorer]") {
   Explorer e;
   const size_t levels = e.app.state().magnifiers.size();  // the opening view has one
   REQUIRE(levels == 1);
-  e.driver.input().PushClick(e.Rect("find_discontinuities").cx(), e.Rect("find_discontinuities").cy());
+  e.driver.input().PushClick(e.Rect("find_discontinuities").cx(),
+                             e.Rect("find_discontinuities").cy());
   e.Settle();
   REQUIRE_FALSE(e.s().jumps.empty());
   const SliceJump j = e.s().jumps[0];
@@ -150,7 +155,8 @@ TEST_CASE("explorer: find discontinuities, then a click on a jump nests the magn
   CHECK(st.magnifiers[1].plot.limits.y.Valid());
 }
 
-TEST_CASE("explorer: a scene saved after an interaction loads to the same state", "[ui][explorer]") {
+TEST_CASE("explorer: a scene saved after an interaction loads to the same state",
+          "[ui][explorer]") {
   test::TempDir dir;
   const std::string path = dir.path() + "/scene.json";
   std::string saved_state;
@@ -191,7 +197,8 @@ TEST_CASE("explorer: every panel renders in every mode without asserting", "[ui]
   CHECK(e.s().magnifier_views().size() == 2);
   for (PolicyKind k : {PolicyKind::kLeft, PolicyKind::kAntiAngle, PolicyKind::kGreedy}) {
     st.policy.kind = k;
-    st.map_quantity = k == PolicyKind::kLeft ? GridQuantity::kGreedyAction : GridQuantity::kEpisodeLength;
+    st.map_quantity =
+        k == PolicyKind::kLeft ? GridQuantity::kGreedyAction : GridQuantity::kEpisodeLength;
     e.Settle();
     CHECK_FALSE(e.s().slice().stale);
   }

@@ -32,7 +32,8 @@ struct Harness {
     Run(2);
   }
   void Run(int frames) {
-    for (int i = 0; i < frames; ++i) driver.Frame([&] { test::FullWindow([&] { last = DrawPlot("p", spec, &state); }); });
+    for (int i = 0; i < frames; ++i)
+      driver.Frame([&] { test::FullWindow([&] { last = DrawPlot("p", spec, &state); }); });
   }
   float Px(double x) const { return static_cast<float>(last.layout.xm.ToPixel(x)); }
   float Py(double y) const { return static_cast<float>(last.layout.ym.ToPixel(y)); }

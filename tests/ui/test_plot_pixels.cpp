@@ -1,7 +1,6 @@
 // Exact pixel checks of the plot widget: where a line crosses, that a NaN gap is empty, where
 // a box plot's median is, that the heat map shows its colormap and hides NaN.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdlib>
 
@@ -85,7 +84,8 @@ TEST_CASE("a line from (0,0) to (1,1) crosses the expected pixels", "[ui]") {
   }
   CHECK(checked == 19);
   // the plot area outside the line is white
-  const uint8_t* corner = r.image.At(static_cast<int>(L.plot_x1) - 5, static_cast<int>(L.plot_y1) - 5);
+  const uint8_t* corner =
+      r.image.At(static_cast<int>(L.plot_x1) - 5, static_cast<int>(L.plot_y1) - 5);
   CHECK(int(corner[0]) + corner[1] + corner[2] > 3 * 225);
 }
 
@@ -162,17 +162,22 @@ TEST_CASE("heat map cells show their colormap colour, NaN shows the background",
     return r.image.At(static_cast<int>(L.xm.ToPixel(x)), static_cast<int>(L.ym.ToPixel(y)));
   };
   auto near = [](const uint8_t* p, std::array<uint8_t, 4> c, int tol) {
-    return std::abs(p[0] - c[0]) <= tol && std::abs(p[1] - c[1]) <= tol && std::abs(p[2] - c[2]) <= tol;
+    return std::abs(p[0] - c[0]) <= tol && std::abs(p[1] - c[1]) <= tol &&
+           std::abs(p[2] - c[2]) <= tol;
   };
   auto same = [&](const uint8_t* p, std::array<uint8_t, 4> c) { return near(p, c, 1); };
   CHECK(same(at(0.3, 0.3), render::ColormapColor(render::Colormap::kViridis, 0)));
   CHECK(same(at(1.7, 0.3), render::ColormapColor(render::Colormap::kViridis, 1)));
   CHECK(same(at(1.7, 1.7), render::ColormapColor(render::Colormap::kViridis, 0.5)));
-  CHECK(same(at(0.33, 1.73), {255, 255, 255, 255}));  // NaN: the white plot background (off the grid lines)
+  CHECK(same(at(0.33, 1.73),
+             {255, 255, 255, 255}));  // NaN: the white plot background (off the grid lines)
   // the colour bar runs from the low colour at the bottom to the high one at the top
   const int cx = static_cast<int>((L.colorbar_x0 + L.colorbar_x1) / 2);
   // (256 entries over the bar's height: two pixels in is the first or second entry)
-  CHECK(near(r.image.At(cx, static_cast<int>(L.plot_y1) - 2), render::ColormapColor(render::Colormap::kViridis, 0), 6));
-  CHECK(near(r.image.At(cx, static_cast<int>(L.plot_y0) + 2), render::ColormapColor(render::Colormap::kViridis, 1), 6));
-  CHECK(near(r.image.At(cx, static_cast<int>(L.colorbar_map.ToPixel(0.5))), render::ColormapColor(render::Colormap::kViridis, 0.5), 6));
+  CHECK(near(r.image.At(cx, static_cast<int>(L.plot_y1) - 2),
+             render::ColormapColor(render::Colormap::kViridis, 0), 6));
+  CHECK(near(r.image.At(cx, static_cast<int>(L.plot_y0) + 2),
+             render::ColormapColor(render::Colormap::kViridis, 1), 6));
+  CHECK(near(r.image.At(cx, static_cast<int>(L.colorbar_map.ToPixel(0.5))),
+             render::ColormapColor(render::Colormap::kViridis, 0.5), 6));
 }

@@ -1,10 +1,9 @@
 // Scenes: save after an interaction and load back to the same image; shots expand with ####
 // numbering; malformed scenes make `qscope shot` exit 2 naming the file and the JSON path.
-#include <catch2/catch.hpp>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <fstream>
 
@@ -83,14 +82,17 @@ TEST_CASE("shots expand sweeps with #### numbering", "[ui]") {
   CHECK(shots[4].name == "e_0000");
   CHECK(shots[5].scene["shared"]["eps"] == 0.5);
   CHECK_FALSE(shots[5].scene.contains("shots"));
-  CHECK(ui::ExpandShots(nlohmann::json::parse(R"({"panels": []})"), "f.json", "stem")[0].name == "stem");
+  CHECK(ui::ExpandShots(nlohmann::json::parse(R"({"panels": []})"), "f.json", "stem")[0].name ==
+        "stem");
 }
 
 TEST_CASE("qscope shot writes the shots of a scene", "[ui][cli]") {
   const std::string dir = TempDir();
-  WriteText(dir + "/s.json", R"({"size": [320, 200], "panels": [{"type": "gallery", "state": {"plot": "boxes"}}],
+  WriteText(dir + "/s.json",
+            R"({"size": [320, 200], "panels": [{"type": "gallery", "state": {"plot": "boxes"}}],
     "shots": [{"name": "p####", "sweep": {"path": "/panels/0/state/seed", "values": [1, 2]}, "vectors": true}]})");
-  const RunResult r = RunQscope("shot --scene " + dir + "/s.json --out " + dir + "/out --size 400x250");
+  const RunResult r =
+      RunQscope("shot --scene " + dir + "/s.json --out " + dir + "/out --size 400x250");
   INFO(r.output);
   REQUIRE(r.code == 0);
   const render::RgbaImage a = render::ReadPng(dir + "/out/p0000.png");

@@ -92,7 +92,8 @@ TEST_CASE("Request keys change exactly with the numbers' inputs", "[ui][explorer
   CHECK(MapKey(s, run) != SliceKey(s, run, s.slice));
 }
 
-TEST_CASE("A session computes the slice, finds its jumps and plays a point's episode", "[ui][explorer]") {
+TEST_CASE("A session computes the slice, finds its jumps and plays a point's episode",
+          "[ui][explorer]") {
   ExplorerSession session("", 2);
   ExplorerState& s = session.state();
   CHECK(s.policy.kind == PolicyKind::kAntiAngle);  // no run: a simple policy
@@ -147,7 +148,8 @@ TEST_CASE("A session computes the slice, finds its jumps and plays a point's epi
   CHECK(SameBits(session.trajectory().discounted.back(), v.curves.q_left[500]));
 }
 
-TEST_CASE("Session scene sync: Pull applies a changed scene, ignores its own Push", "[ui][explorer]") {
+TEST_CASE("Session scene sync: Pull applies a changed scene, ignores its own Push",
+          "[ui][explorer]") {
   ExplorerSession session("", 1);
   nlohmann::json shared = nlohmann::json::object();
   session.state().slice.points = 123;

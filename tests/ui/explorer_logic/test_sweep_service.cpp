@@ -15,7 +15,8 @@ namespace {
 
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-SweepRequest Request(const std::string& key, std::shared_ptr<const Policy> policy, int points, int horizon) {
+SweepRequest Request(const std::string& key, std::shared_ptr<const Policy> policy, int points,
+                     int horizon) {
   SliceSpec spec;
   spec.points = points;
   SweepRequest r;
@@ -37,7 +38,8 @@ TEST_CASE("EvenIndices spans first to last", "[ui][explorer]") {
   CHECK(EvenIndices(3, 10).size() == 3);
 }
 
-TEST_CASE("SweepService refines to exactly the direct computation and caches it", "[ui][explorer]") {
+TEST_CASE("SweepService refines to exactly the direct computation and caches it",
+          "[ui][explorer]") {
   SweepService svc;
   auto policy = std::make_shared<AntiAnglePolicy>();
   SweepRequest r = Request("a", policy, 301, 400);
@@ -89,8 +91,8 @@ TEST_CASE("SweepService shows the coarse pass before the rest", "[ui][explorer]"
   svc.SetOnResult(nullptr);
   std::lock_guard<std::mutex> lock(m);
   REQUIRE(seen.size() == 5);
-  CHECK(seen.front() == 16);     // the coarse subset
-  CHECK(seen.back() == 2001);    // all points
+  CHECK(seen.front() == 16);   // the coarse subset
+  CHECK(seen.back() == 2001);  // all points
   for (size_t i = 1; i < seen.size(); ++i) CHECK(seen[i] > seen[i - 1]);
 }
 
@@ -129,7 +131,8 @@ TEST_CASE("SweepService: channels are independent, priorities order the work", "
   CHECK(svc.CurrentKey("low").empty());
 }
 
-TEST_CASE("SweepService: a stochastic policy's full pass equals one ComputeQValues call", "[ui][explorer]") {
+TEST_CASE("SweepService: a stochastic policy's full pass equals one ComputeQValues call",
+          "[ui][explorer]") {
   SweepService svc;
   auto eps = std::make_shared<EpsilonGreedyPolicy>(std::make_shared<AntiAnglePolicy>(), 0.1);
   SweepRequest r = Request("eps", eps, 101, 200);

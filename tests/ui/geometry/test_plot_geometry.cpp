@@ -1,6 +1,5 @@
 // Plot geometry without GL: ticks, axis maps, decimation, box statistics, zoom/pan/fit.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <limits>
 #include <random>
@@ -127,7 +126,7 @@ TEST_CASE("scatter decimation keeps one point per occupied pixel", "[ui][geometr
     ys.push_back((i / 100) / 100.0);
   }
   xs.push_back(0.5);
-  ys.push_back(0.5);  // a duplicate pixel
+  ys.push_back(0.5);                              // a duplicate pixel
   AxisMap xm{{0, 1}, AxisScale::kLinear, 0, 50};  // 2 points per pixel in each direction
   AxisMap ym{{0, 1}, AxisScale::kLinear, 50, 0};
   const auto keep = DecimateScatter(xs.data(), ys.data(), xs.size(), xm, ym, 0, 0, 50, 50);
@@ -136,7 +135,8 @@ TEST_CASE("scatter decimation keeps one point per occupied pixel", "[ui][geometr
   CHECK(keep.size() >= 50 * 50);
   CHECK(keep.front() == 0);
   std::set<std::pair<long, long>> seen;
-  for (size_t i : keep) CHECK(seen.insert({std::lround(xm.ToPixel(xs[i])), std::lround(ym.ToPixel(ys[i]))}).second);
+  for (size_t i : keep)
+    CHECK(seen.insert({std::lround(xm.ToPixel(xs[i])), std::lround(ym.ToPixel(ys[i]))}).second);
 }
 
 TEST_CASE("box statistics match numpy percentiles and 1.5 IQR whiskers", "[ui][geometry]") {
@@ -164,11 +164,12 @@ TEST_CASE("zoom keeps the anchor, pan moves by pixels, fit pads", "[ui][geometry
   CHECK((2 - z.lo) / (z.hi - z.lo) == Approx((2 - r.lo) / (r.hi - r.lo)));
   const Range lz = ZoomRange({1, 1e4}, 10, 0.5, AxisScale::kLog);
   CHECK(lz.lo == Approx(std::pow(10, 0.5)));
-  CHECK(lz.hi == Approx(std::pow(10, 2.5)));  // log10: 1 + (4 - 1) / 2
+  CHECK(lz.hi == Approx(std::pow(10, 2.5)));                 // log10: 1 + (4 - 1) / 2
   const Range p = PanRange(r, 50, 500, AxisScale::kLinear);  // drag right by 10 % of the width
   CHECK(p.lo == Approx(-1));
   CHECK(p.hi == Approx(9));
-  const Range py = PanRange(r, 50, -500, AxisScale::kLinear);  // y axis: dragging down shows higher values
+  const Range py =
+      PanRange(r, 50, -500, AxisScale::kLinear);  // y axis: dragging down shows higher values
   CHECK(py.lo == Approx(1));
   const Range f = FitRange({1, 2, 3, std::nan(""), 5}, AxisScale::kLinear, 0.05);
   CHECK(f.lo == Approx(0.8));

@@ -84,7 +84,8 @@ TEST_CASE("SVG and CSV come from the same data", "[ui][geometry]") {
   CHECK(svg.find("A &amp; B") != std::string::npos);
   // the NaN splits the line into two polylines
   size_t n = 0;
-  for (size_t p = svg.find("<polyline"); p != std::string::npos; p = svg.find("<polyline", p + 1)) ++n;
+  for (size_t p = svg.find("<polyline"); p != std::string::npos; p = svg.find("<polyline", p + 1))
+    ++n;
   CHECK(n == 2);
   CHECK(svg.find("data:image/png;base64,") != std::string::npos);
   const std::string csv = PlotToCsv(spec);
