@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/round_trip.h"
 #include "core/version.h"
 #include "store/atomic_file.h"
 #include "store/dataset_io.h"
@@ -120,18 +121,15 @@ const char* kMetricsHeader =
     "iteration,epochs,best_epoch,hit_cap,best_val,final_train_loss,mean_return,std_return,"
     "min_return,max_return,mean_length,fraction_full,successful";
 
-std::string Num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 std::string MetricsRow(const FitRecord& f, const EvaluationSummary& e) {
   std::ostringstream o;
-  o << f.epochs << ',' << f.best_epoch << ',' << (f.hit_cap ? 1 : 0) << ',' << Num(f.best_val)
-    << ',' << Num(f.train_curve.empty() ? 0.0 : f.train_curve.back()) << ',' << Num(e.mean_return)
-    << ',' << Num(e.std_return) << ',' << Num(e.min_return) << ',' << Num(e.max_return) << ','
-    << Num(e.mean_length) << ',' << Num(e.fraction_full) << ',' << (e.successful ? 1 : 0);
+  o << f.epochs << ',' << f.best_epoch << ',' << (f.hit_cap ? 1 : 0) << ','
+    << FormatRoundTrip(f.best_val) << ','
+    << FormatRoundTrip(f.train_curve.empty() ? 0.0 : f.train_curve.back()) << ','
+    << FormatRoundTrip(e.mean_return) << ',' << FormatRoundTrip(e.std_return) << ','
+    << FormatRoundTrip(e.min_return) << ',' << FormatRoundTrip(e.max_return) << ','
+    << FormatRoundTrip(e.mean_length) << ',' << FormatRoundTrip(e.fraction_full) << ','
+    << (e.successful ? 1 : 0);
   return o.str();
 }
 

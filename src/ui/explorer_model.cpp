@@ -6,16 +6,11 @@
 #include <filesystem>
 
 #include "core/rng.h"
+#include "core/round_trip.h"
 #include "store/run_dir.h"
 
 namespace qscope::ui {
 namespace {
-
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 std::string PolicyKey(const PolicyChoice& c, int iteration, bool has_run) {
   const bool net =
@@ -26,8 +21,9 @@ std::string PolicyKey(const PolicyChoice& c, int iteration, bool has_run) {
       k = has_run ? "greedy" : "anti-angle";
       break;
     case PolicyKind::kEpsilonGreedy:
-      k = std::string(has_run ? "eps-greedy" : "eps-anti-angle") + "(" + Num(c.epsilon) + "," +
-          std::to_string(c.samples) + "," + std::to_string(c.seed) + ")";
+      k = std::string(has_run ? "eps-greedy" : "eps-anti-angle") + "(" +
+          FormatRoundTrip(c.epsilon) + "," + std::to_string(c.samples) + "," +
+          std::to_string(c.seed) + ")";
       break;
     case PolicyKind::kLeft:
       k = "left";
@@ -41,7 +37,8 @@ std::string PolicyKey(const PolicyChoice& c, int iteration, bool has_run) {
 }
 
 std::string StateKey(const CartPoleState& s) {
-  return Num(s.x) + "," + Num(s.x_dot) + "," + Num(s.theta) + "," + Num(s.theta_dot);
+  return FormatRoundTrip(s.x) + "," + FormatRoundTrip(s.x_dot) + "," + FormatRoundTrip(s.theta) +
+         "," + FormatRoundTrip(s.theta_dot);
 }
 
 QValueOptions OptionsOf(const ExplorerState& s) {
@@ -142,17 +139,19 @@ SliceSpec MagnifierSpec(const ExplorerState& s, int level) {
 std::string SliceKey(const ExplorerState& s, const RunData& run, const SliceSpec& spec) {
   const bool has_run = s.iteration < run.num_iterations();
   return "slice|" + PolicyKey(s.policy, s.iteration, has_run) + "|K=" + std::to_string(s.horizon) +
-         "|g=" + Num(s.gamma) + "|" + StateVariableName(spec.sweep) + "[" + Num(spec.lo) + "," +
-         Num(spec.hi) + "]x" + std::to_string(spec.points) + "|" + StateKey(spec.fixed);
+         "|g=" + FormatRoundTrip(s.gamma) + "|" + StateVariableName(spec.sweep) + "[" +
+         FormatRoundTrip(spec.lo) + "," + FormatRoundTrip(spec.hi) + "]x" +
+         std::to_string(spec.points) + "|" + StateKey(spec.fixed);
 }
 
 std::string MapKey(const ExplorerState& s, const RunData& run) {
   const GridSpec& g = s.grid;
   const bool has_run = s.iteration < run.num_iterations();
   return "map|" + PolicyKey(s.policy, s.iteration, has_run) + "|K=" + std::to_string(s.horizon) +
-         "|g=" + Num(s.gamma) + "|" + StateVariableName(g.x_var) + "[" + Num(g.x_lo) + "," +
-         Num(g.x_hi) + "]x" + std::to_string(g.nx) + "|" + StateVariableName(g.y_var) + "[" +
-         Num(g.y_lo) + "," + Num(g.y_hi) + "]x" + std::to_string(g.ny) + "|" + StateKey(g.fixed);
+         "|g=" + FormatRoundTrip(s.gamma) + "|" + StateVariableName(g.x_var) + "[" +
+         FormatRoundTrip(g.x_lo) + "," + FormatRoundTrip(g.x_hi) + "]x" + std::to_string(g.nx) +
+         "|" + StateVariableName(g.y_var) + "[" + FormatRoundTrip(g.y_lo) + "," +
+         FormatRoundTrip(g.y_hi) + "]x" + std::to_string(g.ny) + "|" + StateKey(g.fixed);
 }
 
 SweepRequest SliceRequest(const ExplorerState& s, const RunData& run, const SliceSpec& spec,

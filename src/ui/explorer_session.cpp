@@ -6,6 +6,7 @@
 #include <map>
 #include <mutex>
 
+#include "core/round_trip.h"
 #include "ui/app.h"
 
 namespace qscope::ui {
@@ -14,11 +15,12 @@ namespace {
 constexpr int kMagnifierCoarsePoints = 128;
 
 std::string SpecString(const SliceSpec& s) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%d|%.17g|%.17g|%d|%.17g|%.17g|%.17g|%.17g",
-                static_cast<int>(s.sweep), s.lo, s.hi, s.points, s.fixed.x, s.fixed.x_dot,
-                s.fixed.theta, s.fixed.theta_dot);
-  return buf;
+  std::string key = std::to_string(static_cast<int>(s.sweep));
+  for (double v : {s.lo, s.hi}) key += "|" + FormatRoundTrip(v);
+  key += "|" + std::to_string(s.points);
+  for (double v : {s.fixed.x, s.fixed.x_dot, s.fixed.theta, s.fixed.theta_dot})
+    key += "|" + FormatRoundTrip(v);
+  return key;
 }
 
 }  // namespace

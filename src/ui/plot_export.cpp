@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "core/round_trip.h"
 #include "render/colormap.h"
 #include "render/image.h"
 #include "ui/plot_layout.h"
@@ -19,9 +20,7 @@ std::string Num(double v) {
 
 std::string Full(double v) {
   if (std::isnan(v)) return "nan";
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
+  return FormatRoundTrip(v);
 }
 
 std::string Escape(const std::string& s) {
