@@ -28,6 +28,8 @@ file(GLOB QSCOPE_CLI_TEST_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 qscope_add_test_suite(qscope_cli_tests SOURCES ${QSCOPE_CLI_TEST_SOURCES} LIBS qscope_store)
 add_dependencies(qscope_cli_tests qscope)
 
+add_subdirectory(slurm)  # needs no build: shell scripts against a local Slurm
+
 if(QSCOPE_GUI)
   foreach(layer render ui serve figures)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)

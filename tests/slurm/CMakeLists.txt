@@ -1,0 +1,8 @@
+# [slurm]: a throw-away single-node Slurm (scripts/slurm_local.sh) and what cluster plans rely on
+# (arrays, srun steps, afterok chains, requeue, preemption), with a stand-in job, no qscope.
+# Skipped (exit 77, with the reason) when not root or the Slurm packages are absent
+# (scripts/slurm_local.sh install). About a minute of wall time, mostly waiting.
+find_program(QSCOPE_BASH bash REQUIRED)
+add_test(NAME slurm_local
+         COMMAND ${QSCOPE_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm_local.sh)
+set_tests_properties(slurm_local PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 LABELS slurm)
