@@ -67,7 +67,8 @@ void StepBatchWithTrig(int n, double* __restrict x, double* __restrict x_dot,
   }
 }
 
-int AccumulateRewards(int n, const double* __restrict x, const double* __restrict theta,
+int AccumulateRewards(int n, const double* __restrict x, const double* __restrict x_dot,
+                      const double* __restrict theta, const double* __restrict theta_dot,
                       double discount, double* __restrict discounted,
                       double* __restrict undiscounted, uint8_t* __restrict terminal) {
   int num_terminal = 0;
@@ -75,7 +76,9 @@ int AccumulateRewards(int n, const double* __restrict x, const double* __restric
     const double r = PaperReward(x[i], theta[i]);
     discounted[i] = discounted[i] + discount * r;
     undiscounted[i] = undiscounted[i] + r;
-    terminal[i] = IsTerminalMask(x[i], theta[i]);
+    const double sum = x[i] + x_dot[i] + theta[i] + theta_dot[i];
+    const uint8_t not_finite = static_cast<uint8_t>(!std::isfinite(sum));
+    terminal[i] = IsTerminalMask(x[i], theta[i]) | not_finite;
     num_terminal += terminal[i];
   }
   return num_terminal;

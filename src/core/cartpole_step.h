@@ -65,9 +65,12 @@ inline void StepBatch(int n, double* x, double* x_dot, double* theta, double* th
   StepBatchWithTrig(n, x, x_dot, theta, theta_dot, action, sin_buf, cos_buf);
 }
 
-// For n arrived-in states: adds r and discount * r to the returns, marks terminal states
-// (1) in `terminal`, and returns how many there are. Vectorised like StepBatchWithTrig.
-int AccumulateRewards(int n, const double* __restrict x, const double* __restrict theta,
+// For n arrived-in states: adds r and discount * r to the returns, marks the states that end
+// a rollout (1) in `terminal`, and returns how many there are. A state ends it when it is
+// terminal (IsTerminal) or not finite (x + x_dot + theta + theta_dot is NaN or infinite: a
+// learned model can diverge). Vectorised like StepBatchWithTrig.
+int AccumulateRewards(int n, const double* __restrict x, const double* __restrict x_dot,
+                      const double* __restrict theta, const double* __restrict theta_dot,
                       double discount, double* __restrict discounted,
                       double* __restrict undiscounted, uint8_t* __restrict terminal);
 

@@ -28,14 +28,8 @@ EvaluationSummary EvaluatePolicy(const Policy& policy, const EvaluationOptions& 
   const auto starts = SampleResetStates(options.num_episodes, options.seed);
   std::vector<RolloutLane> lanes(starts.size());
   for (size_t i = 0; i < starts.size(); ++i) lanes[i] = {starts[i], -1};
-  RolloutOptions ro;
-  ro.horizon = options.max_steps;
-  ro.gamma = 1.0;
-  ro.seed = DeriveSeed(options.seed, {1});
-  ro.num_threads = options.num_threads;
-  ro.trig = options.trig;
-  ro.cancel = options.cancel;
-  ro.lanes_done = options.lanes_done;
+  const RolloutOptions ro{{options, /*horizon=*/options.max_steps, /*gamma=*/1.0},
+                          DeriveSeed(options.seed, {1})};
   std::vector<RolloutOutcome> local;
   std::vector<RolloutOutcome>& out = episodes ? *episodes : local;
   RunRollouts(policy, lanes, ro, &out);

@@ -2,25 +2,21 @@
 // up to 5,000 steps each (no 500-step limit), undiscounted sum of the paper's reward.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
 #include <vector>
 
 #include "core/cartpole.h"
 #include "core/policy.h"
 #include "core/rollout.h"
-#include "core/trig.h"
 
 namespace qscope {
 
-struct EvaluationOptions {
-  int num_episodes = 1000;           // start states drawn from the reset distribution
-  int max_steps = 5000;              // episode length cap; reaching it counts as balanced
-  uint64_t seed = 0;                 // start state i comes from stream DeriveSeed(seed, {0, i})
-  int num_threads = 0;               // 0 = all hardware threads
-  TrigMode trig = TrigMode::kExact;  // see RolloutOptions::trig
-  const std::atomic<bool>* cancel = nullptr;
-  std::atomic<int64_t>* lanes_done = nullptr;
+// Threads, trig, cancel and progress come from RolloutControl (rollout.h); the horizon is
+// max_steps and returns are undiscounted.
+struct EvaluationOptions : RolloutControl {
+  int num_episodes = 1000;  // start states drawn from the reset distribution
+  int max_steps = 5000;     // episode length cap; reaching it counts as balanced
+  uint64_t seed = 0;        // start state i comes from stream DeriveSeed(seed, {0, i})
 };
 
 struct EvaluationSummary {

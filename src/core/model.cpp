@@ -4,15 +4,12 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/cartpole_step.h"
-#include "core/parallel.h"
 #include "core/rng.h"
 
 namespace qscope {
 namespace {
 
-constexpr int kBlockLanes = 512;  // lanes per parallel task, as in rollout.cpp
-constexpr int kTile = 32;         // lanes per kernel call; loops vectorise across a tile
+constexpr int kTile = 32;  // lanes per kernel call; loops vectorise across a tile
 
 // Standardised inputs of m <= kTile lanes into u[5][kTile] (zero-padded).
 inline void StandardiseTile(const TransitionModel& model, int m, const double* x,
@@ -62,104 +59,6 @@ inline void ModelStepTile(const TransitionModel& model, int m, double* x, double
   for (int k = 0; k < 4; ++k) {
     NetTile(model.delta_nets[k], u, out);
     for (int t = 0; t < m; ++t) cols[k][t] += model.delta_mean[k] + model.delta_scale[k] * out[t];
-  }
-}
-
-struct ModelBlock {
-  std::vector<double> x, x_dot, theta, theta_dot, discounted, undiscounted;
-  std::vector<float> ox, ox_dot, otheta, otheta_dot;
-  std::vector<int32_t> lane;
-  std::vector<uint8_t> action;
-  std::vector<Rng> rng;
-  explicit ModelBlock(int n)
-      : x(n),
-        x_dot(n),
-        theta(n),
-        theta_dot(n),
-        discounted(n),
-        undiscounted(n),
-        ox(n),
-        ox_dot(n),
-        otheta(n),
-        otheta_dot(n),
-        lane(n),
-        action(n),
-        rng(n) {}
-};
-
-void RunModelBlock(const TransitionModel& model, const Policy& policy,
-                   const std::vector<RolloutLane>& lanes, int begin, int end,
-                   const RolloutOptions& options, const std::vector<double>& discount,
-                   ModelBlock& b, std::vector<RolloutOutcome>& outcomes) {
-  const bool stochastic = policy.IsStochastic();
-  int n = end - begin;
-  for (int i = 0; i < n; ++i) {
-    const RolloutLane& l = lanes[begin + i];
-    b.x[i] = l.start.x;
-    b.x_dot[i] = l.start.x_dot;
-    b.theta[i] = l.start.theta;
-    b.theta_dot[i] = l.start.theta_dot;
-    b.discounted[i] = 0;
-    b.undiscounted[i] = 0;
-    b.lane[i] = begin + i;
-    if (stochastic) b.rng[i].Seed(DeriveSeed(options.seed, {static_cast<uint64_t>(begin + i)}));
-  }
-  for (int k = 0; k < options.horizon && n > 0; ++k) {
-    for (int i = 0; i < n; ++i) {
-      b.ox[i] = static_cast<float>(b.x[i]);
-      b.ox_dot[i] = static_cast<float>(b.x_dot[i]);
-      b.otheta[i] = static_cast<float>(b.theta[i]);
-      b.otheta_dot[i] = static_cast<float>(b.theta_dot[i]);
-    }
-    // the policy sees every lane (one call per step, so stochastic lanes draw in lane order);
-    // fixed first actions then override its choice at k = 0. A stochastic policy's draws at
-    // k = 0 therefore differ from RunRollouts', which skips fixed lanes; deterministic
-    // policies give identical actions.
-    policy.Act({b.ox.data(), b.ox_dot.data(), b.otheta.data(), b.otheta_dot.data(), n},
-               b.action.data(), stochastic ? b.rng.data() : nullptr);
-    if (k == 0) {
-      for (int i = 0; i < n; ++i) {
-        const int fixed = lanes[b.lane[i]].first_action;
-        if (fixed >= 0) b.action[i] = static_cast<uint8_t>(fixed);
-      }
-    }
-    for (int i = 0; i < n; i += kTile) {
-      ModelStepTile(model, std::min(kTile, n - i), &b.x[i], &b.x_dot[i], &b.theta[i],
-                    &b.theta_dot[i], &b.action[i]);
-    }
-    const double d = discount[k];
-    int w = 0;
-    for (int i = 0; i < n; ++i) {
-      const double r = PaperReward(b.x[i], b.theta[i]);
-      const double disc = b.discounted[i] + d * r;
-      const double undisc = b.undiscounted[i] + r;
-      if (IsTerminal(b.x[i], b.theta[i]) ||
-          !std::isfinite(b.x[i] + b.x_dot[i] + b.theta[i] + b.theta_dot[i])) {
-        RolloutOutcome& o = outcomes[b.lane[i]];
-        o.discounted_return = disc;
-        o.undiscounted_return = undisc;
-        o.steps = k + 1;
-        o.terminated = true;
-        continue;
-      }
-      b.x[w] = b.x[i];
-      b.x_dot[w] = b.x_dot[i];
-      b.theta[w] = b.theta[i];
-      b.theta_dot[w] = b.theta_dot[i];
-      b.discounted[w] = disc;
-      b.undiscounted[w] = undisc;
-      b.lane[w] = b.lane[i];
-      if (stochastic) b.rng[w] = b.rng[i];
-      ++w;
-    }
-    n = w;
-  }
-  for (int i = 0; i < n; ++i) {
-    RolloutOutcome& o = outcomes[b.lane[i]];
-    o.discounted_return = b.discounted[i];
-    o.undiscounted_return = b.undiscounted[i];
-    o.steps = options.horizon;
-    o.terminated = false;
   }
 }
 
@@ -235,34 +134,15 @@ CartPoleState PredictNextState(const TransitionModel& model, const CartPoleState
   return {x, x_dot, theta, theta_dot};
 }
 
-bool RunModelRollouts(const TransitionModel& model, const Policy& policy,
-                      const std::vector<RolloutLane>& lanes, const RolloutOptions& options,
-                      std::vector<RolloutOutcome>* outcomes) {
-  if (options.horizon <= 0)
-    throw std::invalid_argument("RunModelRollouts: horizon must be positive");
-  if (!(options.gamma > 0 && options.gamma <= 1)) {
-    throw std::invalid_argument("RunModelRollouts: gamma must be in (0, 1]");
+ModelDynamics::ModelDynamics(TransitionModel model) : model_(std::move(model)) {
+  if (!model_.IsConsistent()) throw std::invalid_argument("ModelDynamics: inconsistent model");
+}
+
+void ModelDynamics::Step(const StateBatch& s, const uint8_t* actions) const {
+  for (int i = 0; i < s.size; i += kTile) {
+    ModelStepTile(model_, std::min(kTile, s.size - i), &s.x[i], &s.x_dot[i], &s.theta[i],
+                  &s.theta_dot[i], &actions[i]);
   }
-  if (!model.IsConsistent()) throw std::invalid_argument("RunModelRollouts: inconsistent model");
-  outcomes->assign(lanes.size(), RolloutOutcome{});
-  std::vector<double> discount(options.horizon);
-  for (int k = 0; k < options.horizon; ++k) discount[k] = std::pow(options.gamma, k);
-  const int num_lanes = static_cast<int>(lanes.size());
-  const int num_blocks = (num_lanes + kBlockLanes - 1) / kBlockLanes;
-  std::atomic<bool> cancelled{false};
-  const int threads = std::min(ResolveThreadCount(options.num_threads), std::max(num_blocks, 1));
-  ParallelFor(num_blocks, threads, [&](int block) {
-    if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
-      cancelled.store(true);
-      return;
-    }
-    thread_local ModelBlock state(kBlockLanes);
-    const int begin = block * kBlockLanes;
-    const int end = std::min(num_lanes, begin + kBlockLanes);
-    RunModelBlock(model, policy, lanes, begin, end, options, discount, state, *outcomes);
-    if (options.lanes_done) options.lanes_done->fetch_add(end - begin);
-  });
-  return !cancelled.load();
 }
 
 }  // namespace qscope

@@ -44,11 +44,17 @@ TransitionModel FitTransitionModel(const TransitionDataset& dataset, const FitOp
 // One predicted step: s + delta(s, a), the same arithmetic as the batched rollouts.
 CartPoleState PredictNextState(const TransitionModel& model, const CartPoleState& s, int action);
 
-// RunRollouts (rollout.h) with the model instead of CartPole's equations: the same lanes,
-// options, discounting, termination rule and outcome fields. Deterministic for any thread
-// count: lanes run in fixed blocks and each lane's arithmetic is independent of its block.
-bool RunModelRollouts(const TransitionModel& model, const Policy& policy,
-                      const std::vector<RolloutLane>& lanes, const RolloutOptions& options,
-                      std::vector<RolloutOutcome>* outcomes);
+// The model as the rollout engine's dynamics: RunRollouts(ModelDynamics(model), ...) runs the
+// same lanes, options, discounting, termination rule and outcome fields as CartPole's equations
+// (rollout.h). Each lane's arithmetic is that of PredictNextState, independent of its block.
+class ModelDynamics final : public BatchDynamics {
+ public:
+  // Throws std::invalid_argument when the model is not consistent.
+  explicit ModelDynamics(TransitionModel model);
+  void Step(const StateBatch& states, const uint8_t* actions) const override;
+
+ private:
+  TransitionModel model_;
+};
 
 }  // namespace qscope

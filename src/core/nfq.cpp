@@ -78,17 +78,13 @@ std::vector<double> ComputeTargets(const TransitionDataset& d, const QNetWeights
   }
   std::vector<RolloutLane> lanes(m);
   for (int k = 0; k < m; ++k) lanes[k] = {d.next_state[rows[k]], -1};
-  RolloutOptions ro;
-  ro.horizon = options.horizon;
-  ro.gamma = options.gamma;
-  ro.num_threads = options.num_threads;
-  ro.cancel = options.cancel;
-  ro.lanes_done = options.lanes_done;
-  GreedyNetPolicy policy(*q_prev);
+  const RolloutOptions ro{options, /*seed=*/0};  // greedy policies draw nothing
+  const GreedyNetPolicy policy(*q_prev);
   std::vector<RolloutOutcome> outcomes;
-  const bool complete = options.algorithm == Algorithm::kBsf
-                            ? RunModelRollouts(*model, policy, lanes, ro, &outcomes)
-                            : RunRollouts(policy, lanes, ro, &outcomes);
+  const bool complete =
+      options.algorithm == Algorithm::kBsf
+          ? RunRollouts(ModelDynamics(*model), policy, lanes, ro, &outcomes)
+          : RunRollouts(CartPoleDynamics(options.trig), policy, lanes, ro, &outcomes);
   if (!complete) throw std::runtime_error("ComputeTargets: cancelled");
   for (int k = 0; k < m; ++k) {
     targets[rows[k]] = d.reward[rows[k]] + options.gamma * outcomes[k].discounted_return;

@@ -10,7 +10,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -29,13 +28,10 @@ enum class Algorithm { kNfq, kBsf, kBsfRealDyn };
 const char* AlgorithmName(Algorithm algorithm);
 bool ParseAlgorithm(const std::string& name, Algorithm* out);
 
-struct TargetOptions {
+// horizon is K of the BSF rollouts, gamma the discount of the targets and the rollouts;
+// threads, trig, cancel and progress (rollouts finished) as in RolloutSettings (rollout.h).
+struct TargetOptions : RolloutSettings {
   Algorithm algorithm = Algorithm::kBsfRealDyn;
-  int horizon = 1000;   // K of the BSF rollouts
-  double gamma = 0.99;  // discount of the targets and the rollouts
-  int num_threads = 0;  // 0 = all hardware threads
-  const std::atomic<bool>* cancel = nullptr;
-  std::atomic<int64_t>* lanes_done = nullptr;  // rollouts finished (BSF variants)
 };
 
 // Q-net inputs of the data set, 5 x N: float32 (x, x_dot, theta, theta_dot, action).

@@ -58,14 +58,7 @@ QValues ComputeQValues(const Policy& policy, const std::vector<CartPoleState>& s
       for (int j = 0; j < m; ++j) lanes[(i * 2 + a) * m + j] = {starts[i], a};
     }
   }
-  RolloutOptions ro;
-  ro.horizon = options.horizon;
-  ro.gamma = options.gamma;
-  ro.seed = options.seed;
-  ro.num_threads = options.num_threads;
-  ro.trig = options.trig;
-  ro.cancel = options.cancel;
-  ro.lanes_done = options.lanes_done;
+  const RolloutOptions ro{options, options.seed};
   std::vector<RolloutOutcome> out;
   QValues q;
   q.complete = RunRollouts(policy, lanes, ro, &out);

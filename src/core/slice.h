@@ -3,28 +3,22 @@
 // seeded samples per start and report the standard error of that mean.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
 #include <vector>
 
 #include "core/cartpole.h"
 #include "core/policy.h"
-#include "core/trig.h"
+#include "core/rollout.h"
 
 namespace qscope {
 
 // numpy.linspace(lo, hi, n): lo + i * ((hi - lo) / (n - 1)), last point exactly hi.
 std::vector<double> Linspace(double lo, double hi, int n);
 
-struct QValueOptions {
-  int horizon = 1000;  // K
-  double gamma = 0.99;
-  int samples = 1;      // M rollouts per (start, action) for stochastic policies
-  uint64_t seed = 0;    // lane (start, action, sample) draws from DeriveSeed(seed, {lane})
-  int num_threads = 0;  // 0 = all hardware threads
-  TrigMode trig = TrigMode::kExact;  // see RolloutOptions::trig
-  const std::atomic<bool>* cancel = nullptr;
-  std::atomic<int64_t>* lanes_done = nullptr;
+// Horizon K, gamma, threads, trig, cancel and progress come from RolloutSettings (rollout.h).
+struct QValueOptions : RolloutSettings {
+  int samples = 1;    // M rollouts per (start, action) for stochastic policies
+  uint64_t seed = 0;  // lane (start, action, sample) draws from DeriveSeed(seed, {lane})
 };
 
 // Per start state: Q for first action 0 (left) and 1 (right), their standard errors (zero for

@@ -148,9 +148,9 @@ TEST_CASE("learned transition model predicts CartPole steps and rolls out like a
   ro.gamma = 0.9;
   ro.num_threads = 2;
   std::vector<RolloutOutcome> out, out1;
-  REQUIRE(RunModelRollouts(m, policy, lanes, ro, &out));
+  REQUIRE(RunRollouts(ModelDynamics(m), policy, lanes, ro, &out));
   ro.num_threads = 1;
-  REQUIRE(RunModelRollouts(m, policy, lanes, ro, &out1));
+  REQUIRE(RunRollouts(ModelDynamics(m), policy, lanes, ro, &out1));
   for (size_t l = 0; l < lanes.size(); ++l) {
     CHECK(out[l].discounted_return == out1[l].discounted_return);
     CartPoleState s = lanes[l].start;

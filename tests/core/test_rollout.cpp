@@ -11,8 +11,10 @@
 #include "core/rollout.h"
 #include "core/slice.h"
 #include "support/csv.h"
+#include "support/random_net.h"
 
 using namespace qscope;
+using qscope::test::RandomNet;
 using qscope::test::ReadCsv;
 using qscope::test::ReferencePath;
 
@@ -36,18 +38,6 @@ int AntiAngle(const Observation& o) { return o.theta > 0 ? 1 : 0; }
 int Left(const Observation&) { return 0; }
 
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-QNetWeights RandomNet(uint64_t seed, int hidden = 64) {
-  Rng rng(seed);
-  QNetWeights net;
-  net.hidden = hidden;
-  const float limit1 = std::sqrt(6.0f / (5 + hidden)), limit2 = std::sqrt(6.0f / (hidden + 1));
-  for (int i = 0; i < hidden * 5; ++i) net.w1.push_back((2 * rng.UniformFloat() - 1) * limit1);
-  for (int i = 0; i < hidden; ++i) net.b1.push_back(0.1f * (2 * rng.UniformFloat() - 1));
-  for (int i = 0; i < hidden; ++i) net.w2.push_back((2 * rng.UniformFloat() - 1) * limit2);
-  net.b2 = 0.3f;
-  return net;
-}
 
 }  // namespace
 
