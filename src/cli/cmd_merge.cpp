@@ -59,6 +59,7 @@ void RequireSameTree(const fs::path& a, const fs::path& b) {
         x = jx.dump();
         y = jy.dump();
       } catch (const nlohmann::json::exception&) {
+        // not JSON after all: the files are compared byte for byte below
       }
     }
     if (x != y)
@@ -70,8 +71,9 @@ void RequireSameTree(const fs::path& a, const fs::path& b) {
 bool IsStudy(const std::string& dir) {
   std::error_code ec;
   if (RunDirectory::Exists(dir)) return false;
+  int seed;
   for (const auto& it : fs::directory_iterator(dir, ec)) {
-    if (it.is_directory() && it.path().filename().string().rfind("seed_", 0) == 0) return true;
+    if (it.is_directory() && ParseSeedDirName(it.path().filename().string(), &seed)) return true;
   }
   return false;
 }
@@ -133,7 +135,8 @@ void MergeStudies(const MergeArgs& a) {
       throw UsageError("merge", p, "neither a run directory nor a study (seed_SSSS runs)");
     for (const auto& it : fs::directory_iterator(p)) {
       const std::string name = it.path().filename().string();
-      if (!it.is_directory() || name.rfind("seed_", 0) != 0) continue;
+      int seed;
+      if (!it.is_directory() || !ParseSeedDirName(name, &seed)) continue;
       const RunDirectory run(it.path().string());
       run.CountCompleteIterations();  // validates
       const fs::path dst = fs::path(a.out) / name;

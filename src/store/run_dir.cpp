@@ -1,3 +1,9 @@
+// Run directories (run_dir.h, docs/run_directory.md): every record as JSON + .npy, validated
+// on reading.
+//
+// Section index: JSON fields and record pieces | fits and nets | run.json | seed directories
+// and studies | RunDirectory: open, create, data set | iterations and metrics.csv | the learned
+// model | retrains and retrain.csv
 #include "store/run_dir.h"
 
 #include <Eigen/Core>
@@ -17,6 +23,8 @@ namespace qscope {
 namespace {
 
 using nlohmann::json;
+
+// ---- JSON fields and record pieces ----
 
 std::string Pad(int v, int width = 4) {
   char buf[32];
@@ -41,8 +49,8 @@ T Field(const json& j, const char* key, const std::string& file) {
   if (!j.contains(key)) throw StoreError(file + ": missing field \"" + key + "\"");
   try {
     return j.at(key).get<T>();
-  } catch (const json::exception&) {
-    throw StoreError(file + ": field \"" + key + "\" has the wrong type");
+  } catch (const json::exception& e) {
+    throw StoreError(file + ": field \"" + key + "\" has the wrong type (" + e.what() + ")");
   }
 }
 
@@ -117,9 +125,11 @@ FitRecord ReadFit(const std::string& dir, const json& j, const std::string& file
   return r;
 }
 
-const char* kMetricsHeader =
-    "iteration,epochs,best_epoch,hit_cap,best_val,final_train_loss,mean_return,std_return,"
-    "min_return,max_return,mean_length,fraction_full,successful";
+// The columns of MetricsRow; metrics.csv puts "iteration," before them, retrain.csv
+// "iteration,seed_index,fit_seed,".
+const std::string kMetricsColumns =
+    "epochs,best_epoch,hit_cap,best_val,final_train_loss,mean_return,std_return,min_return,"
+    "max_return,mean_length,fraction_full,successful";
 
 std::string MetricsRow(const FitRecord& f, const EvaluationSummary& e) {
   std::ostringstream o;
@@ -141,6 +151,8 @@ std::string Share(int k, int n) {
 }
 
 }  // namespace
+
+// ---- fits and nets ----
 
 FitRecord ToFitRecord(const FitResult& fit, uint64_t fit_seed) {
   FitRecord r;
@@ -174,6 +186,8 @@ QNetWeights ReadNet(const std::string& dir, const std::string& prefix) {
   net.b2 = ReadNpyChecked<float>(dir + "/" + prefix + "net_b2.npy", {1})[0];
   return net;
 }
+
+// ---- run.json ----
 
 json ConfigJson(const RunConfig& c, bool with_versions) {
   json j = {
@@ -228,32 +242,6 @@ std::string FirstDifferentSetting(const RunConfig& a, const RunConfig& b) {
   return "";
 }
 
-int WriteStudyCsv(const std::string& dir) {
-  namespace fs = std::filesystem;
-  std::vector<std::string> runs;
-  std::error_code ec;
-  for (const auto& it : fs::directory_iterator(dir, ec)) {
-    const std::string name = it.path().filename().string();
-    if (it.is_directory() && name.rfind("seed_", 0) == 0 &&
-        RunDirectory::Exists(it.path().string())) {
-      runs.push_back(it.path().string());
-    }
-  }
-  std::sort(runs.begin(), runs.end());
-  std::string csv = "seed,algorithm,iterations,complete,successful,share_successful\n";
-  for (const auto& r : runs) {
-    RunDirectory run(r);
-    const int n = run.CountCompleteIterations();
-    int ok = 0;
-    for (int i = 0; i < n; ++i) ok += run.ReadIteration(i, false).eval.successful ? 1 : 0;
-    csv += std::to_string(run.config().seed) + "," + AlgorithmName(run.config().algorithm) + "," +
-           std::to_string(run.config().iterations) + "," + std::to_string(n) + "," +
-           std::to_string(ok) + "," + Share(ok, n) + "\n";
-  }
-  WriteFileAtomic(dir + "/study.csv", csv);
-  return static_cast<int>(runs.size());
-}
-
 RunConfig ConfigFromJsonText(const std::string& text, const std::string& file) {
   json j;
   try {
@@ -296,6 +284,53 @@ RunConfig ConfigFromJsonText(const std::string& text, const std::string& file) {
   return c;
 }
 
+// ---- seed directories and studies ----
+
+std::string SeedDirName(int seed) { return "seed_" + Pad(seed); }
+
+bool ParseSeedDirName(const std::string& name, int* seed) {
+  const std::string prefix = "seed_";
+  if (name.size() <= prefix.size() || name.size() > prefix.size() + 9 ||
+      name.compare(0, prefix.size(), prefix) != 0) {
+    return false;
+  }
+  int v = 0;
+  for (size_t i = prefix.size(); i < name.size(); ++i) {
+    if (name[i] < '0' || name[i] > '9') return false;
+    v = 10 * v + (name[i] - '0');
+  }
+  *seed = v;
+  return true;
+}
+
+int WriteStudyCsv(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> runs;
+  std::error_code ec;
+  for (const auto& it : fs::directory_iterator(dir, ec)) {
+    int seed;
+    if (it.is_directory() && ParseSeedDirName(it.path().filename().string(), &seed) &&
+        RunDirectory::Exists(it.path().string())) {
+      runs.push_back(it.path().string());
+    }
+  }
+  std::sort(runs.begin(), runs.end());
+  std::string csv = "seed,algorithm,iterations,complete,successful,share_successful\n";
+  for (const auto& r : runs) {
+    RunDirectory run(r);
+    const int n = run.CountCompleteIterations();
+    int ok = 0;
+    for (int i = 0; i < n; ++i) ok += run.ReadIteration(i, false).eval.successful ? 1 : 0;
+    csv += std::to_string(run.config().seed) + "," + AlgorithmName(run.config().algorithm) + "," +
+           std::to_string(run.config().iterations) + "," + std::to_string(n) + "," +
+           std::to_string(ok) + "," + Share(ok, n) + "\n";
+  }
+  WriteFileAtomic(dir + "/study.csv", csv);
+  return static_cast<int>(runs.size());
+}
+
+// ---- RunDirectory: open, create, data set ----
+
 bool RunDirectory::Exists(const std::string& dir) { return PathExists(dir + "/run.json"); }
 
 RunDirectory RunDirectory::Create(const std::string& dir, const RunConfig& config,
@@ -322,12 +357,14 @@ TransitionDataset RunDirectory::ReadDataset() const {
   return d;
 }
 
+// ---- iterations and metrics.csv ----
+
 std::string RunDirectory::IterationDir(int iteration) const {
   return dir_ + "/iterations/" + Pad(iteration);
 }
 
 std::string RunDirectory::RetrainDir(int iteration, int seed_index) const {
-  return dir_ + "/retrain/" + Pad(iteration) + "/seed_" + Pad(seed_index);
+  return dir_ + "/retrain/" + Pad(iteration) + "/" + SeedDirName(seed_index);
 }
 
 void RunDirectory::WriteIteration(const IterationRecord& r) const {
@@ -382,13 +419,15 @@ int RunDirectory::CountCompleteIterations() const {
 }
 
 void RunDirectory::WriteMetrics() const {
-  std::string csv = std::string(kMetricsHeader) + "\n";
+  std::string csv = "iteration," + kMetricsColumns + "\n";
   for (int i = 0; i < config_.iterations && PathExists(IterationDir(i) + "/iteration.json"); ++i) {
     const IterationRecord r = ReadIteration(i, false);
     csv += std::to_string(i) + "," + MetricsRow(r.fit, r.eval) + "\n";
   }
   WriteFileAtomic(dir_ + "/metrics.csv", csv);
 }
+
+// ---- the learned model ----
 
 bool RunDirectory::HasModel() const { return PathExists(dir_ + "/model/model.json"); }
 
@@ -446,6 +485,8 @@ TransitionModel RunDirectory::ReadModel() const {
   return m;
 }
 
+// ---- retrains and retrain.csv ----
+
 bool RunDirectory::HasRetrain(int iteration, int seed_index) const {
   return PathExists(RetrainDir(iteration, seed_index) + "/retrain.json");
 }
@@ -491,12 +532,10 @@ std::vector<RetrainRecord> RunDirectory::ListRetrains() const {
     const long iteration = std::strtol(name.c_str(), &end, 10);
     if (name.empty() || *end != '\0') continue;
     for (const auto& s : fs::directory_iterator(it.path(), ec)) {
-      const std::string sname = s.path().filename().string();
-      if (sname.rfind("seed_", 0) != 0) continue;
-      const long j = std::strtol(sname.c_str() + 5, &end, 10);
-      if (*end != '\0') continue;
+      int j;
+      if (!ParseSeedDirName(s.path().filename().string(), &j)) continue;
       if (PathExists(s.path().string() + "/retrain.json"))
-        keys.push_back({static_cast<int>(iteration), static_cast<int>(j)});
+        keys.push_back({static_cast<int>(iteration), j});
     }
   }
   std::sort(keys.begin(), keys.end());
@@ -506,7 +545,7 @@ std::vector<RetrainRecord> RunDirectory::ListRetrains() const {
 }
 
 void RunDirectory::WriteRetrainCsv() const {
-  std::string csv = std::string("iteration,seed_index,fit_seed,") + (kMetricsHeader + 10) + "\n";
+  std::string csv = "iteration,seed_index,fit_seed," + kMetricsColumns + "\n";
   for (const auto& r : ListRetrains()) {
     csv += std::to_string(r.iteration) + "," + std::to_string(r.seed_index) + "," +
            std::to_string(r.fit.fit_seed) + "," + MetricsRow(r.fit, r.eval) + "\n";

@@ -119,6 +119,12 @@ std::string ConfigToJsonText(const RunConfig& config, bool with_versions = true)
 // Name of the first setting that differs between two configs, empty when none does.
 std::string FirstDifferentSetting(const RunConfig& a, const RunConfig& b);
 
+// "seed_0003": the directory of seed 3 of a study (DIR/seed_SSSS) and of retrain seed index 3
+// (DIR/retrain/NNNN/seed_JJJJ). The one place that spells these names.
+std::string SeedDirName(int seed);
+// Reads a name SeedDirName wrote ("seed_" and decimal digits); false for anything else.
+bool ParseSeedDirName(const std::string& name, int* seed);
+
 // A study: one run per seed in DIR/seed_SSSS. Writes DIR/study.csv with a row per complete
 // or partial run (seed, algorithm, iterations, complete, successful, share) and returns
 // the number of runs found.

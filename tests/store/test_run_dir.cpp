@@ -185,3 +185,24 @@ TEST_CASE("model and retrain records round-trip", "[store][run]") {
   run.WriteRetrainCsv();
   CHECK(ReadFile(dir.File("retrain.csv")).find("\n1,3,") != std::string::npos);
 }
+
+TEST_CASE("seed directory names: one spelling, read back, foreign names refused", "[store]") {
+  CHECK(SeedDirName(0) == "seed_0000");
+  CHECK(SeedDirName(42) == "seed_0042");
+  CHECK(SeedDirName(12345) == "seed_12345");
+  int seed = -1;
+  for (int s : {0, 7, 9999, 12345}) {
+    REQUIRE(ParseSeedDirName(SeedDirName(s), &seed));
+    CHECK(seed == s);
+  }
+  for (const char* foreign : {"seed_", "seed_x1", "seed_-1", "seed_ 3", "seeds_0001", "0001",
+                              "seed_0001.tmp", "seed_12345678901"}) {
+    INFO(foreign);
+    CHECK_FALSE(ParseSeedDirName(foreign, &seed));
+  }
+  // retrain directories use the same names
+  TempDir dir;
+  const RunDirectory run =
+      RunDirectory::Create(dir.path(), SmallConfig(), CollectRandomDataset(50, 1));
+  CHECK(run.RetrainDir(3, 12) == dir.path() + "/retrain/0003/seed_0012");
+}
