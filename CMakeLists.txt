@@ -1,4 +1,5 @@
-# qscope: top-level build. Layers only look down: cli -> serve/ui -> render -> store -> core.
+# qscope: top-level build. Layers only look down: cli -> serve/ui -> render -> experiment/store ->
+# core.
 cmake_minimum_required(VERSION 3.25)
 project(qscope VERSION 0.1.0 LANGUAGES C CXX)
 
@@ -47,6 +48,7 @@ find_package(PkgConfig REQUIRED)
 
 add_subdirectory(src/core)
 add_subdirectory(src/store)
+add_subdirectory(src/experiment)
 if(QSCOPE_GUI)
   foreach(layer render ui figures serve)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/CMakeLists.txt)

@@ -1,4 +1,5 @@
-# Catch2 (Debian's 2.13) suites, one executable per layer, tagged [core], [store], [cli], ...
+# Catch2 (Debian's 2.13) suites, one executable per layer, tagged [core], [store], [experiment],
+# [cli], ...
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
@@ -23,6 +24,10 @@ qscope_add_test_suite(qscope_core_tests SOURCES ${QSCOPE_CORE_TEST_SOURCES} LIBS
 
 file(GLOB QSCOPE_STORE_TEST_SOURCES CONFIGURE_DEPENDS store/*.cpp)
 qscope_add_test_suite(qscope_store_tests SOURCES ${QSCOPE_STORE_TEST_SOURCES} LIBS qscope_store)
+
+file(GLOB QSCOPE_EXPERIMENT_TEST_SOURCES CONFIGURE_DEPENDS experiment/*.cpp)
+qscope_add_test_suite(qscope_experiment_tests SOURCES ${QSCOPE_EXPERIMENT_TEST_SOURCES}
+                      LIBS qscope_experiment)
 
 file(GLOB QSCOPE_CLI_TEST_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 qscope_add_test_suite(qscope_cli_tests SOURCES ${QSCOPE_CLI_TEST_SOURCES} LIBS qscope_store)

@@ -1,5 +1,6 @@
 # The qscope executable: one file per subcommand, each registering itself with the dispatcher.
-# Numeric subcommands link only qscope_core and qscope_store; GUI ones are added with QSCOPE_GUI.
+# Numeric subcommands link only qscope_core, qscope_store and qscope_experiment; GUI ones are added
+# with QSCOPE_GUI.
 set(QSCOPE_CLI_SOURCES
   main.cpp
   command.cpp
@@ -7,7 +8,7 @@ set(QSCOPE_CLI_SOURCES
   cmd_dataset.cpp
   cmd_eval.cpp
   cmd_slice.cpp
-  train_common.cpp
+  task_flags.cpp
   cmd_train.cpp
   cmd_retrain.cpp
   cmd_merge.cpp
@@ -22,7 +23,7 @@ if(QSCOPE_GUI AND QSCOPE_CLI_GUI_SOURCES)
   target_sources(qscope PRIVATE ${QSCOPE_CLI_GUI_SOURCES})
   target_link_libraries(qscope PRIVATE qscope_ui qscope_figures)
 endif()
-target_link_libraries(qscope PRIVATE qscope_core qscope_store CLI11::CLI11 qscope_flags)
+target_link_libraries(qscope PRIVATE qscope_experiment qscope_store qscope_core CLI11::CLI11 qscope_flags)
 set_target_properties(qscope PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # qscope serve: the remote display (src/serve); shows the explorer once src/ui implements it
 if(QSCOPE_GUI AND TARGET qscope_serve)

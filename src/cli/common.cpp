@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "cli/command.h"
+#include "experiment/job.h"
+#include "experiment/policy_spec.h"
 #include "store/atomic_file.h"
 #include "store/run_dir.h"
 
@@ -39,46 +41,45 @@ void AddPolicyOptions(CLI::App& cmd, PolicyArgs& args) {
       ->capture_default_str();
 }
 
+namespace {
+
+// --run DIR --iteration I [--retrain-seed J]: the net, with errors naming the flag.
+QNetWeights NetFromArgs(const PolicyArgs& args) {
+  if (args.name_given) throw UsageError("--policy", args.name, "cannot be combined with --run");
+  if (args.iteration < 0)
+    throw UsageError("--iteration", std::to_string(args.iteration),
+                     "is required with --run (>= 0)");
+  if (!RunDirectory::Exists(args.run))
+    throw UsageError("--run", args.run, "no run.json (not a run directory)");
+  try {
+    return experiment::ReadRunNet(RunDirectory(args.run), args.iteration, args.retrain_seed);
+  } catch (const experiment::RequestError& e) {
+    if (e.reason() == experiment::RequestError::Reason::kNoRetrain) {
+      throw UsageError("--retrain-seed", std::to_string(args.retrain_seed),
+                       "no such retrained net in " + e.detail());
+    }
+    throw UsageError("--iteration", std::to_string(args.iteration),
+                     "is not a complete iteration of " + args.run);
+  }
+}
+
+}  // namespace
+
 std::shared_ptr<const Policy> BuildPolicy(const PolicyArgs& args) {
-  std::shared_ptr<const Policy> base;
+  experiment::PolicySpec spec;
   if (!args.run.empty()) {
-    if (args.name_given) throw UsageError("--policy", args.name, "cannot be combined with --run");
-    if (args.iteration < 0)
-      throw UsageError("--iteration", std::to_string(args.iteration),
-                       "is required with --run (>= 0)");
-    if (!RunDirectory::Exists(args.run))
-      throw UsageError("--run", args.run, "no run.json (not a run directory)");
-    const RunDirectory run(args.run);
-    if (args.iteration >= run.config().iterations ||
-        !PathExists(run.IterationDir(args.iteration) + "/iteration.json")) {
-      throw UsageError("--iteration", std::to_string(args.iteration),
-                       "is not a complete iteration of " + args.run);
-    }
-    if (args.retrain_seed >= 0) {
-      if (!run.HasRetrain(args.iteration, args.retrain_seed)) {
-        throw UsageError(
-            "--retrain-seed", std::to_string(args.retrain_seed),
-            "no such retrained net in " + run.RetrainDir(args.iteration, args.retrain_seed));
-      }
-      base = std::make_shared<GreedyNetPolicy>(
-          run.ReadRetrain(args.iteration, args.retrain_seed).fit.net);
-    } else {
-      base = std::make_shared<GreedyNetPolicy>(run.ReadIteration(args.iteration, false).fit.net);
-    }
+    spec.base = experiment::BasePolicy::kGreedyNet;
+    spec.net = NetFromArgs(args);
   } else if (args.iteration >= 0 || args.retrain_seed >= 0) {
     throw UsageError("--iteration", std::to_string(args.iteration), "needs --run DIR");
-  } else if (args.name == "left") {
-    base = std::make_shared<PushLeftPolicy>();
-  } else if (args.name == "anti-angle") {
-    base = std::make_shared<AntiAnglePolicy>();
-  } else {
+  } else if (!experiment::ParseBasePolicy(args.name, &spec.base)) {
     throw UsageError("--policy", args.name, "unknown policy (expected left or anti-angle)");
   }
   if (!(args.epsilon >= 0 && args.epsilon <= 1)) {
     throw UsageError("--epsilon", FormatDouble(args.epsilon), "must be in [0, 1]");
   }
-  if (args.epsilon > 0) return std::make_shared<EpsilonGreedyPolicy>(base, args.epsilon);
-  return base;
+  spec.epsilon = args.epsilon;
+  return experiment::MakePolicy(spec);
 }
 
 CartPoleState ParseStateAssignments(const std::string& flag, const std::string& text,
@@ -163,6 +164,8 @@ char* AppendDouble(char* out, double v) {
 #include <thread>
 
 namespace qscope::cli {
+
+void PrintProgressLine(const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); }
 
 void RunWithProgress(const std::string& label, int64_t total, std::atomic<int64_t>& done,
                      const std::function<void()>& work) {

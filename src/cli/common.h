@@ -53,6 +53,9 @@ char* AppendDouble(char* out, double v);
 
 namespace qscope::cli {
 
+// Prints one progress line of a library job (experiment/job.h) to stderr.
+void PrintProgressLine(const std::string& line);
+
 // Runs `work` while a background thread prints "label: done/total (pct) eta" to stderr about
 // twice a second (only when stderr is a terminal or QSCOPE_PROGRESS=1), then a final line.
 void RunWithProgress(const std::string& label, int64_t total, std::atomic<int64_t>& done,

@@ -1,15 +1,17 @@
-// qscope train / retrain / merge end to end on tiny settings: resume after an interruption
-// ends bit-identical to an uninterrupted run, shards + merge equal one machine, damaged files
-// and bad flags give one named error.
+// qscope train / retrain / merge end to end on tiny settings: the command-line paths (resume
+// with the settings of run.json, shards + merge equal one machine), damaged files and bad flags
+// give one named error. The library behaviour itself is tested in tests/experiment.
 #include <catch2/catch.hpp>
 #include <filesystem>
-#include <nlohmann/json.hpp>
 
 #include "store/atomic_file.h"
+#include "store/run_dir.h"
 #include "support/run_command.h"
+#include "support/same_files.h"
 #include "support/temp_dir.h"
 
 using qscope::ReadFile;
+using qscope::test::RequireSameFiles;
 using qscope::test::RunQscope;
 using qscope::test::TempDir;
 namespace fs = std::filesystem;
@@ -19,28 +21,6 @@ namespace {
 const std::string kTiny =
     " --dataset-size 400 --horizon 50 --eval-episodes 20 --eval-max-steps 300 --max-epochs 40 "
     "--quiet";
-
-// Every file under `a` equals the one under `b`; JSON compared without wall-clock "seconds".
-void RequireSameFiles(const std::string& a, const std::string& b) {
-  int files = 0;
-  for (const auto& it : fs::recursive_directory_iterator(a)) {
-    if (!it.is_regular_file()) continue;
-    const fs::path rel = fs::relative(it.path(), a);
-    INFO("file " << rel.string());
-    REQUIRE(fs::exists(fs::path(b) / rel));
-    std::string x = ReadFile(it.path().string()), y = ReadFile((fs::path(b) / rel).string());
-    if (it.path().extension() == ".json") {
-      auto jx = nlohmann::json::parse(x), jy = nlohmann::json::parse(y);
-      jx.erase("seconds");
-      jy.erase("seconds");
-      x = jx.dump();
-      y = jy.dump();
-    }
-    CHECK(x == y);
-    ++files;
-  }
-  CHECK(files > 0);
-}
 
 int CountFiles(const std::string& dir) {
   int n = 0;
@@ -80,31 +60,23 @@ TEST_CASE("train: resume after interruption is bit-identical to an uninterrupted
   REQUIRE(r.exit_code == 0);
 }
 
-TEST_CASE("train with a learned model (bsf) and nfq run and resume", "[cli][train]") {
+// resume of every algorithm and warm start's effect are library behaviour
+// (tests/experiment/test_train.cpp); here: the flags reach the run
+TEST_CASE("train flags reach the run: bsf fits a model, --warm-start is recorded", "[cli][train]") {
   TempDir dir;
-  for (const char* algo : {"bsf", "nfq"}) {
-    const std::string a = dir.File(std::string(algo) + "a"), b = dir.File(std::string(algo) + "b");
-    auto r = RunQscope(std::string("train --algo ") + algo + " --iterations 3 --run " + a + kTiny);
-    REQUIRE(r.exit_code == 0);
-    r = RunQscope(std::string("train --algo ") + algo + " --iterations 3 --stop-after 1 --run " +
-                  b + kTiny);
-    REQUIRE(r.exit_code == 0);
-    r = RunQscope(std::string("train --algo ") + algo + " --iterations 3 --resume --run " + b +
-                  kTiny);
-    REQUIRE(r.exit_code == 0);
-    RequireSameFiles(a, b);
-  }
-  CHECK(fs::exists(dir.File("bsfa/model/model.json")));
-  CHECK_FALSE(fs::exists(dir.File("nfqa/model")));
-  // --warm-start is recorded in run.json and changes the fits after iteration 0 only
-  REQUIRE(
-      RunQscope("train --algo nfq --iterations 3 --warm-start --run " + dir.File("warm") + kTiny)
-          .exit_code == 0);
-  CHECK(ReadFile(dir.File("warm/run.json")).find("\"warm_start\": true") != std::string::npos);
-  CHECK(ReadFile(dir.File("warm/iterations/0000/net_w1.npy")) ==
-        ReadFile(dir.File("nfqa/iterations/0000/net_w1.npy")));
-  CHECK(ReadFile(dir.File("warm/iterations/0002/net_w1.npy")) !=
-        ReadFile(dir.File("nfqa/iterations/0002/net_w1.npy")));
+  REQUIRE(RunQscope("train --algo bsf --iterations 1 --run " + dir.File("bsf") + kTiny).exit_code ==
+          0);
+  CHECK(fs::exists(dir.File("bsf/model/model.json")));
+  REQUIRE(RunQscope("train --algo nfq --iterations 1 --warm-start --hidden 16 --seed 7 --run " +
+                    dir.File("warm") + kTiny)
+              .exit_code == 0);
+  CHECK_FALSE(fs::exists(dir.File("warm/model")));
+  const qscope::RunConfig c = qscope::RunDirectory(dir.File("warm")).config();
+  CHECK(c.warm_start);
+  CHECK(c.fit.hidden == 16);
+  CHECK(c.seed == 7);
+  CHECK(c.dataset_size == 400);
+  CHECK(c.eval_max_steps == 300);
 }
 
 TEST_CASE("train --seeds with shards and merge equals the single-machine study",

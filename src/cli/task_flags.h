@@ -1,0 +1,18 @@
+// Flags that name tasks of train --seeds and retrain: index lists and --shard K/N.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "experiment/shards.h"
+
+namespace qscope::cli {
+
+// Parses "3", "0-2", "1,4,7-9" into a sorted list of distinct non-negative integers.
+// Throws UsageError naming `flag`.
+std::vector<int> ParseIndexList(const std::string& flag, const std::string& text);
+
+// Parses "K/N" with 1 <= K <= N; empty text means 1/1. Throws UsageError naming `flag`.
+experiment::Shard ParseShard(const std::string& flag, const std::string& text);
+
+}  // namespace qscope::cli

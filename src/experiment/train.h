@@ -1,0 +1,52 @@
+// Training as a library: one run directory (create or resume, iterate, write every record) and
+// a study of one run per seed, optionally one shard of it. `qscope train` and `qscope
+// reproduce` both call these; docs/run_directory.md describes what they write.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "experiment/job.h"
+#include "experiment/shards.h"
+#include "store/run_dir.h"
+
+namespace qscope::experiment {
+
+// How a training job runs (threads and the progress log from JobControl); nothing here is
+// part of a run's numbers.
+struct TrainOptions : JobControl {
+  bool resume = false;  // continue a run found in the directory; without it a run there is an error
+  int stop_after = 0;   // run at most this many new iterations (0 = to the end)
+  std::string label;    // prefix of the progress lines; empty = the algorithm's name
+};
+
+// Where a run stands after a training call.
+struct TrainResult {
+  std::string dir;
+  int complete = 0;    // leading complete iterations
+  int iterations = 0;  // the run's planned iterations (run.json)
+  int successful = 0;  // complete iterations whose greedy policy is successful
+};
+
+// Trains the run in `dir`: a new run is created with `wanted`'s settings and a fresh data set;
+// an existing one (options.resume) continues after its last complete iteration, with `wanted`
+// (when given) required to equal its run.json, or with run.json's settings when `wanted` is
+// null. BSF-NFQ fits (or reads) the transition model first. Because each iteration depends only
+// on the saved previous net and the seeds, a resumed run ends bit-identical to an uninterrupted
+// one. Throws RequestError when the request does not fit the directory, StoreError for damaged
+// files.
+TrainResult TrainRun(const std::string& dir, const RunConfig* wanted, const TrainOptions& options);
+
+// A study: one run per seed in dir/seed_SSSS (SeedDirName) with `config` and that seed.
+struct StudyRequest {
+  std::string dir;
+  RunConfig config;        // every setting but the seed
+  std::vector<int> seeds;  // task t trains seeds[t]
+  Shard shard;             // only this part's tasks (ShardTasks)
+};
+
+// Trains the shard's runs in seed order (each as TrainRun, labelled "<algo> seed S"), then
+// rewrites dir/study.csv from every run found there. Returns the shard's runs.
+std::vector<TrainResult> TrainStudy(const StudyRequest& request, const TrainOptions& options);
+
+}  // namespace qscope::experiment
