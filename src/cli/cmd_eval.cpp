@@ -15,8 +15,7 @@ struct EvalArgs {
   int episodes = 1000;
   int max_steps = 5000;
   uint64_t seed = 0;
-  int threads = 0;
-  std::string trig = "exact";
+  RolloutControlArgs control;  // --threads, --trig
   bool json = false;
 };
 
@@ -26,13 +25,11 @@ void RunEval(const EvalArgs& a) {
     throw UsageError("--episodes", std::to_string(a.episodes), "must be at least 1");
   if (a.max_steps < 1)
     throw UsageError("--max-steps", std::to_string(a.max_steps), "must be at least 1");
-  if (a.threads < 0) throw UsageError("--threads", std::to_string(a.threads), "must be >= 0");
   EvaluationOptions opt;
+  static_cast<RolloutControl&>(opt) = ParseRolloutControl(a.control);
   opt.num_episodes = a.episodes;
   opt.max_steps = a.max_steps;
   opt.seed = a.seed;
-  opt.num_threads = a.threads;
-  opt.trig = ParseTrigFlag(a.trig);
   std::atomic<int64_t> done{0};
   opt.lanes_done = &done;
   EvaluationSummary s;
@@ -71,12 +68,7 @@ const CommandRegistrar kRegistrar("eval", [](CLI::App& app) {
   cmd->add_option("--max-steps", args->max_steps, "Steps per episode at most")
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the start states")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
-      ->capture_default_str();
-  cmd->add_option(
-         "--trig", args->trig,
-         "sin/cos: exact (libm, bit-exact with Gymnasium) or simd (SLEEF, faster, <= 1 ulp)")
-      ->capture_default_str();
+  AddRolloutControlOptions(*cmd, args->control);
   cmd->add_flag("--json", args->json, "Print the summary as JSON");
   cmd->callback([args] { RunEval(*args); });
 });

@@ -1,16 +1,11 @@
-// qscope reproduce: the paper's figures and numbers from one command (see figures/reproduce.h).
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
+// qscope reproduce: the paper's figures and numbers from one command (see figures/reproduce.h),
+// computed in-process through src/experiment.
 #include <cstdio>
 
 #include "cli/command.h"
 #include "cli/common.h"
 #include "figures/reproduce.h"
 #include "store/atomic_file.h"
-
-extern char** environ;
 
 namespace qscope::cli {
 namespace {
@@ -21,23 +16,6 @@ struct ReproduceArgs {
   int threads = 0;
   bool figures_only = false;
 };
-
-// Runs this same executable with `args`; the step inherits stdout/stderr (its progress lines).
-int RunSelf(const std::vector<std::string>& args) {
-  std::vector<std::string> argv_s = {"qscope"};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::fflush(stdout);
-  std::fflush(stderr);
-  pid_t pid;
-  if (posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv.data(), environ) != 0) return 127;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
 
 void RunReproduce(const ReproduceArgs& a) {
   figures::ReproduceOptions o;
@@ -55,7 +33,8 @@ void RunReproduce(const ReproduceArgs& a) {
   o.out_dir = a.out;
   o.threads = a.threads;
   o.figures_only = a.figures_only;
-  const auto files = figures::Reproduce(o, RunSelf);
+  o.log = PrintProgressLine;
+  const auto files = figures::Reproduce(o);
   std::printf("reproduce (%s): wrote %zu files under %s, see %s/results.md\n", a.profile.c_str(),
               files.size(), a.out.c_str(), a.out.c_str());
 }

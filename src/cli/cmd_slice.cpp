@@ -20,8 +20,7 @@ struct SliceArgs {
   double gamma = 0.99;
   int samples = 100;
   uint64_t seed = 0;
-  int threads = 0;
-  std::string trig = "exact";
+  RolloutControlArgs control;  // --threads, --trig
   std::string out;
 };
 
@@ -45,17 +44,15 @@ void RunSlice(const SliceArgs& a) {
   if (!(a.gamma > 0 && a.gamma <= 1))
     throw UsageError("--gamma", FormatDouble(a.gamma), "must be in (0, 1]");
   if (a.samples < 1) throw UsageError("--samples", std::to_string(a.samples), "must be at least 1");
-  if (a.threads < 0) throw UsageError("--threads", std::to_string(a.threads), "must be >= 0");
   if (a.out.empty()) throw UsageError("--out is required");
   RequireWritableFile("--out", a.out);
 
   QValueOptions opt;
+  static_cast<RolloutControl&>(opt) = ParseRolloutControl(a.control);
   opt.horizon = a.horizon;
   opt.gamma = a.gamma;
   opt.samples = a.samples;
   opt.seed = a.seed;
-  opt.num_threads = a.threads;
-  opt.trig = ParseTrigFlag(a.trig);
   std::atomic<int64_t> done{0};
   opt.lanes_done = &done;
   const auto starts = SliceStarts(spec);
@@ -110,12 +107,7 @@ const CommandRegistrar kRegistrar("slice", [](CLI::App& app) {
                   "Rollouts per point and action for epsilon-greedy policies")
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the epsilon-greedy draws")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
-      ->capture_default_str();
-  cmd->add_option(
-         "--trig", args->trig,
-         "sin/cos: exact (libm, bit-exact with Gymnasium) or simd (SLEEF, faster, <= 1 ulp)")
-      ->capture_default_str();
+  AddRolloutControlOptions(*cmd, args->control);
   cmd->add_option("--out", args->out, "Output CSV file")->required();
   cmd->callback([args] { RunSlice(*args); });
 });

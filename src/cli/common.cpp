@@ -134,14 +134,26 @@ void RequireWritableFile(const std::string& flag, const std::string& path) {
   }
 }
 
-TrigMode ParseTrigFlag(const std::string& text) {
-  TrigMode mode;
-  if (!ParseTrigMode(text.c_str(), &mode))
-    throw UsageError("--trig", text, "expected exact or simd");
-  if (mode == TrigMode::kSimd && !HasSimdTrig()) {
-    throw UsageError("--trig", text, "this build has no SIMD path (configure with libsleef-dev)");
+void AddRolloutControlOptions(CLI::App& cmd, RolloutControlArgs& args) {
+  cmd.add_option("--threads", args.threads, "Worker threads (0 = all cores)")
+      ->capture_default_str();
+  cmd.add_option(
+         "--trig", args.trig,
+         "sin/cos: exact (libm, bit-exact with Gymnasium) or simd (SLEEF, faster, <= 1 ulp)")
+      ->capture_default_str();
+}
+
+RolloutControl ParseRolloutControl(const RolloutControlArgs& args) {
+  if (args.threads < 0) throw UsageError("--threads", std::to_string(args.threads), "must be >= 0");
+  RolloutControl control;
+  control.num_threads = args.threads;
+  if (!ParseTrigMode(args.trig.c_str(), &control.trig))
+    throw UsageError("--trig", args.trig, "expected exact or simd");
+  if (control.trig == TrigMode::kSimd && !HasSimdTrig()) {
+    throw UsageError("--trig", args.trig,
+                     "this build has no SIMD path (configure with libsleef-dev)");
   }
-  return mode;
+  return control;
 }
 
 std::string FormatDouble(double v) {

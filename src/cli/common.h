@@ -7,7 +7,7 @@
 
 #include "core/cartpole.h"
 #include "core/policy.h"
-#include "core/trig.h"
+#include "core/rollout.h"
 
 namespace qscope::cli {
 
@@ -38,8 +38,15 @@ void ParseRange(const std::string& flag, const std::string& text, double* lo, do
 // Fails with a UsageError naming `flag` when the file cannot be created.
 void RequireWritableFile(const std::string& flag, const std::string& path);
 
-// Parses --trig exact|simd; simd needs a build with SLEEF. Throws UsageError otherwise.
-TrigMode ParseTrigFlag(const std::string& text);
+// --threads N --trig exact|simd: how a rollout job runs (RolloutControl, core/rollout.h).
+struct RolloutControlArgs {
+  int threads = 0;  // 0 = all cores
+  std::string trig = "exact";
+};
+void AddRolloutControlOptions(CLI::App& cmd, RolloutControlArgs& args);
+// Threads >= 0, trig exact or simd (simd needs a build with SLEEF); throws UsageError naming the
+// flag otherwise.
+RolloutControl ParseRolloutControl(const RolloutControlArgs& args);
 
 // Shortest text that reads back to the same double.
 std::string FormatDouble(double v);

@@ -29,7 +29,8 @@ inline void StepWithTrig(double& x, double& x_dot, double& theta, double& theta_
 }
 
 // sin and cos of theta in one libm call. glibc's sincos shares its code paths with sin and
-// cos and returns the same bits (tested), at about two thirds of their combined cost.
+// cos and returns the same bits (tests/core/test_cartpole.cpp), at about two thirds of their
+// combined cost.
 inline void SinCos(double theta, double* sintheta, double* costheta) {
   ::sincos(theta, sintheta, costheta);
 }

@@ -1,7 +1,7 @@
 // Batched sin/cos of the pole angle: the exact path (glibc's sincos, bit-identical to what
 // Gymnasium's numpy calls) and an optional SIMD path (SLEEF, <= 1.0 ulp, not bit-identical).
 // The exact path is the default and the reference; the SIMD path trades the last bit for speed
-// and is tested against it.
+// and is tested against it (tests/core/test_trig.cpp).
 #pragma once
 
 namespace qscope {

@@ -1,9 +1,13 @@
+// `qscope reproduce` in five stages, each resumable on its own: train (a study per algorithm),
+// retrain (Fig. 2), slices (Fig. 3, 4, cached), figures (PNG + SVG + CSV), results.md.
+//
+// Section index: profiles | the pipeline's context | stage 1: train | stage 2: retrain |
+// the slice cache | stage 3: slices | stage 4: figures | stage 5: results | Reproduce
 #include "figures/reproduce.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -14,6 +18,9 @@
 #include "core/slice.h"
 #include "core/slice_analysis.h"
 #include "core/version.h"
+#include "experiment/policy_spec.h"
+#include "experiment/retrain.h"
+#include "experiment/train.h"
 #include "figures/figure_render.h"
 #include "figures/paper_figures.h"
 #include "render/frame_driver.h"
@@ -22,131 +29,8 @@
 #include "store/run_dir.h"
 
 namespace qscope::figures {
-namespace {
 
-const char* const kAlgorithms[] = {"nfq", "bsf", "bsf-real"};
-const char* const kAlgorithmTitles[] = {"(a) NFQ", "(b) BSF-NFQ", "(c) BSF-NFQ-real-dyn"};
-constexpr double kJumpThreshold = 1.0;  // Q units; a jump larger than this is listed
-
-std::string SeedDir(const std::string& out, const std::string& algo, int seed) {
-  char sub[32];
-  std::snprintf(sub, sizeof sub, "/seed_%04d", seed);
-  return out + "/runs/" + algo + sub;
-}
-
-void Log(const char* fmt, const std::string& a = "", const std::string& b = "") {
-  std::fprintf(stderr, "reproduce: ");
-  std::fprintf(stderr, fmt, a.c_str(), b.c_str());
-  std::fprintf(stderr, "\n");
-}
-
-void RunStep(const StepRunner& run_step, const std::vector<std::string>& args) {
-  std::string text;
-  for (const auto& a : args) text += " " + a;
-  Log("running qscope%s", text);
-  const int code = run_step(args);
-  if (code != 0)
-    throw std::runtime_error("step 'qscope" + text + "' failed with exit code " +
-                             std::to_string(code));
-}
-
-// A computed slice on disk: DIR/data/<name>.npy, columns x, q_left, q_right, sem_left,
-// sem_right, plus <name>.json with the parameters; reused when the parameters match.
-struct CachedSlice {
-  std::vector<double> x;
-  QValues q;
-};
-
-bool LoadCachedSlice(const std::string& base, const nlohmann::json& stamp, CachedSlice* out) {
-  if (!PathExists(base + ".json") || !PathExists(base + ".npy")) return false;
-  try {
-    if (nlohmann::json::parse(ReadFile(base + ".json")) != stamp) return false;
-    std::vector<int64_t> shape;
-    const auto v = ReadNpyChecked<double>(base + ".npy", {-1, 5}, &shape);
-    const size_t n = static_cast<size_t>(shape[0]);
-    out->x.resize(n);
-    QValues& q = out->q;
-    q.q_left.resize(n), q.q_right.resize(n), q.sem_left.resize(n), q.sem_right.resize(n);
-    for (size_t i = 0; i < n; ++i) {
-      out->x[i] = v[5 * i], q.q_left[i] = v[5 * i + 1], q.q_right[i] = v[5 * i + 2];
-      q.sem_left[i] = v[5 * i + 3], q.sem_right[i] = v[5 * i + 4];
-    }
-    q.samples = stamp.value("samples", 1);
-    return true;
-  } catch (const std::exception&) {
-    return false;  // a damaged cache entry is recomputed, not trusted
-  }
-}
-
-void SaveCachedSlice(const std::string& base, const nlohmann::json& stamp, const CachedSlice& s) {
-  std::vector<double> v;
-  v.reserve(s.x.size() * 5);
-  for (size_t i = 0; i < s.x.size(); ++i) {
-    v.insert(v.end(), {s.x[i], s.q.q_left[i], s.q.q_right[i], s.q.sem_left[i], s.q.sem_right[i]});
-  }
-  WriteNpy(base + ".npy", MakeNpy(v, {static_cast<int64_t>(s.x.size()), 5}));
-  WriteFileAtomic(base + ".json", stamp.dump(2) + "\n");
-}
-
-// True Q-values along theta (x = x_dot = theta_dot = 0) in [lo, hi], cached.
-CachedSlice ThetaSlice(const std::string& out, const std::string& name, const Policy& policy,
-                       const std::string& policy_id, double lo, double hi, int points, int samples,
-                       const Profile& profile, int threads) {
-  const nlohmann::json stamp = {{"policy", policy_id},
-                                {"lo", lo},
-                                {"hi", hi},
-                                {"points", points},
-                                {"samples", policy.IsStochastic() ? samples : 1},
-                                {"horizon", profile.horizon},
-                                {"gamma", 0.99},
-                                {"seed", 0}};
-  const std::string base = out + "/data/" + name;
-  CachedSlice s;
-  if (LoadCachedSlice(base, stamp, &s)) {
-    Log("slice %s: reused %s.npy", name, base);
-    return s;
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  SliceSpec spec;
-  spec.lo = lo;
-  spec.hi = hi;
-  spec.points = points;
-  const auto starts = SliceStarts(spec);
-  QValueOptions opt;
-  opt.horizon = profile.horizon;
-  opt.samples = samples;
-  opt.num_threads = threads;
-  s.q = ComputeQValues(policy, starts, opt);
-  for (const auto& st : starts) s.x.push_back(st.theta);
-  SaveCachedSlice(base, stamp, s);
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.1f s", secs);
-  Log("slice %s: computed in %s", name, buf);
-  return s;
-}
-
-std::string Fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
-double Mean(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return v.empty() ? 0 : s / v.size();
-}
-
-double Std(const std::vector<double>& v) {
-  if (v.size() < 2) return 0;
-  const double m = Mean(v);
-  double s = 0;
-  for (double x : v) s += (x - m) * (x - m);
-  return std::sqrt(s / (v.size() - 1));
-}
-
-}  // namespace
+// ---- profiles ----
 
 std::vector<std::string> ProfileNames() { return {"quick", "paper", "tiny"}; }
 
@@ -188,198 +72,366 @@ bool FindProfile(const std::string& name, Profile* out) {
   return true;
 }
 
-std::vector<std::string> Reproduce(const ReproduceOptions& o, const StepRunner& run_step) {
-  const Profile& p = o.profile;
-  const auto t_start = std::chrono::steady_clock::now();
-  MakeDirectories(o.out_dir + "/data");
-  MakeDirectories(o.out_dir + "/figures");
-  const std::string threads = std::to_string(o.threads);
+namespace {
 
-  // 1. the three algorithms
-  if (!o.figures_only) {
-    for (const char* algo : kAlgorithms) {
-      RunStep(run_step, {"train",
-                         "--algo",
-                         algo,
-                         "--iterations",
-                         std::to_string(p.iterations),
-                         "--seeds",
-                         "0-" + std::to_string(p.seeds - 1),
-                         "--run",
-                         o.out_dir + "/runs/" + algo,
-                         "--resume",
-                         "--dataset-size",
-                         std::to_string(p.dataset_size),
-                         "--horizon",
-                         std::to_string(p.horizon),
-                         "--eval-episodes",
-                         std::to_string(p.eval_episodes),
-                         "--eval-max-steps",
-                         std::to_string(p.eval_max_steps),
-                         "--max-epochs",
-                         std::to_string(p.max_epochs),
-                         "--threads",
-                         threads});
-    }
-    // 2. retraining of the real-dyn run's first iterations (Fig. 2)
-    const int last = std::min(p.retrain_last, p.iterations - 1);
-    RunStep(run_step, {"retrain", "--run", SeedDir(o.out_dir, "bsf-real", 0), "--iterations",
-                       std::to_string(p.retrain_first) + "-" + std::to_string(last), "--seeds",
-                       std::to_string(p.retrain_seeds), "--threads", threads});
+const Algorithm kAlgorithms[] = {Algorithm::kNfq, Algorithm::kBsf, Algorithm::kBsfRealDyn};
+const char* const kAlgorithmTitles[] = {"(a) NFQ", "(b) BSF-NFQ", "(c) BSF-NFQ-real-dyn"};
+constexpr double kJumpThreshold = 1.0;  // Q units; a jump larger than this is listed
+constexpr double kFig3Epsilon = 0.05;   // Fig. 3 (c)
+
+// ---- the pipeline's context ----
+
+// The options every stage reads, and where things go under DIR.
+struct Pipeline {
+  const ReproduceOptions& options;
+  const Profile& profile = options.profile;
+
+  void Log(const std::string& line) const {
+    if (options.log) options.log("reproduce: " + line);
   }
+  std::string StudyDir(Algorithm a) const { return options.out_dir + "/runs/" + AlgorithmName(a); }
+  std::string SeedDir(Algorithm a, int seed) const { return StudyDir(a) + "/" + SeedDirName(seed); }
+};
 
-  // 3. data for the figures
-  std::vector<IterationSeries> series;         // seed 0 of each algorithm
-  std::vector<std::vector<double>> shares(3);  // per algorithm, per seed
+// ---- stage 1: train ----
+
+// The run settings of a profile (the seed is set per study run).
+RunConfig ProfileRunConfig(const Profile& p, Algorithm algorithm) {
+  RunConfig c;
+  c.algorithm = algorithm;
+  c.iterations = p.iterations;
+  c.dataset_size = p.dataset_size;
+  c.horizon = p.horizon;
+  c.eval_episodes = p.eval_episodes;
+  c.eval_max_steps = p.eval_max_steps;
+  c.fit.max_epochs = p.max_epochs;
+  return c;
+}
+
+// Every algorithm's study: seeds 0 .. seeds - 1, resumed where it stopped.
+void TrainStage(const Pipeline& ctx) {
+  experiment::TrainOptions train;
+  train.resume = true;
+  train.num_threads = ctx.options.threads;
+  train.log = ctx.options.log;
+  for (Algorithm a : kAlgorithms) {
+    experiment::StudyRequest study;
+    study.dir = ctx.StudyDir(a);
+    study.config = ProfileRunConfig(ctx.profile, a);
+    for (int seed = 0; seed < ctx.profile.seeds; ++seed) study.seeds.push_back(seed);
+    ctx.Log("train " + study.dir + ": " + std::to_string(ctx.profile.iterations) +
+            " iterations x " + std::to_string(ctx.profile.seeds) + " seed(s)");
+    experiment::TrainStudy(study, train);
+  }
+}
+
+// ---- stage 2: retrain ----
+
+// Fig. 2: the real-dyn run's iterations retrain_first .. retrain_last (at most the last one).
+void RetrainStage(const Pipeline& ctx) {
+  const Profile& p = ctx.profile;
+  experiment::RetrainRequest request;
+  for (int i = p.retrain_first; i <= std::min(p.retrain_last, p.iterations - 1); ++i)
+    request.iterations.push_back(i);
+  request.seeds = p.retrain_seeds;
+  experiment::JobControl control;
+  control.num_threads = ctx.options.threads;
+  control.log = ctx.options.log;
+  const RunDirectory run(ctx.SeedDir(Algorithm::kBsfRealDyn, 0));
+  ctx.Log("retrain " + run.path() + ": " + std::to_string(request.iterations.size()) +
+          " iterations x " + std::to_string(p.retrain_seeds) + " seeds");
+  experiment::Retrain(run, request, control);
+}
+
+// ---- the slice cache ----
+
+// A computed slice on disk: DIR/data/<name>.npy, columns x, q_left, q_right, sem_left,
+// sem_right, plus <name>.json with the parameters; reused when the parameters match.
+struct CachedSlice {
+  std::vector<double> x;
+  QValues q;
+};
+
+// False when there is no entry for `stamp`; a damaged entry is recomputed, not trusted, and
+// `why` says what was wrong with it.
+bool LoadCachedSlice(const std::string& base, const nlohmann::json& stamp, CachedSlice* out,
+                     std::string* why) {
+  if (!PathExists(base + ".json") || !PathExists(base + ".npy")) return false;
+  try {
+    if (nlohmann::json::parse(ReadFile(base + ".json")) != stamp) return false;
+    std::vector<int64_t> shape;
+    const auto v = ReadNpyChecked<double>(base + ".npy", {-1, 5}, &shape);
+    const size_t n = static_cast<size_t>(shape[0]);
+    out->x.resize(n);
+    QValues& q = out->q;
+    q.q_left.resize(n), q.q_right.resize(n), q.sem_left.resize(n), q.sem_right.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      out->x[i] = v[5 * i], q.q_left[i] = v[5 * i + 1], q.q_right[i] = v[5 * i + 2];
+      q.sem_left[i] = v[5 * i + 3], q.sem_right[i] = v[5 * i + 4];
+    }
+    q.samples = stamp.value("samples", 1);
+    return true;
+  } catch (const std::exception& e) {
+    *why = e.what();
+    return false;
+  }
+}
+
+void SaveCachedSlice(const std::string& base, const nlohmann::json& stamp, const CachedSlice& s) {
+  std::vector<double> v;
+  v.reserve(s.x.size() * 5);
+  for (size_t i = 0; i < s.x.size(); ++i) {
+    v.insert(v.end(), {s.x[i], s.q.q_left[i], s.q.q_right[i], s.q.sem_left[i], s.q.sem_right[i]});
+  }
+  WriteNpy(base + ".npy", MakeNpy(v, {static_cast<int64_t>(s.x.size()), 5}));
+  WriteFileAtomic(base + ".json", stamp.dump(2) + "\n");
+}
+
+// One theta slice to compute: its file name, policy (and the policy's id in the stamp), range.
+struct ThetaSliceJob {
+  std::string name;
+  const Policy* policy;
+  std::string policy_id;  // e.g. "greedy:bsf-real/seed_0000/7"
+  double lo, hi;
+  int points;
+  int samples = 1;  // rollouts per point and action for stochastic policies
+};
+
+// True Q-values along theta (x = x_dot = theta_dot = 0), cached under DIR/data.
+CachedSlice ThetaSlice(const Pipeline& ctx, const ThetaSliceJob& job) {
+  const nlohmann::json stamp = {{"policy", job.policy_id},
+                                {"lo", job.lo},
+                                {"hi", job.hi},
+                                {"points", job.points},
+                                {"samples", job.policy->IsStochastic() ? job.samples : 1},
+                                {"horizon", ctx.profile.horizon},
+                                {"gamma", 0.99},
+                                {"seed", 0}};
+  const std::string base = ctx.options.out_dir + "/data/" + job.name;
+  CachedSlice s;
+  std::string damaged;
+  if (LoadCachedSlice(base, stamp, &s, &damaged)) {
+    ctx.Log("slice " + job.name + ": reused " + base + ".npy");
+    return s;
+  }
+  if (!damaged.empty()) ctx.Log("slice " + job.name + ": cache unreadable (" + damaged + ")");
+  const auto t0 = std::chrono::steady_clock::now();
+  SliceSpec spec;
+  spec.lo = job.lo;
+  spec.hi = job.hi;
+  spec.points = job.points;
+  const auto starts = SliceStarts(spec);
+  QValueOptions opt;
+  opt.horizon = ctx.profile.horizon;
+  opt.samples = job.samples;
+  opt.num_threads = ctx.options.threads;
+  s.q = ComputeQValues(*job.policy, starts, opt);
+  for (const auto& st : starts) s.x.push_back(st.theta);
+  SaveCachedSlice(base, stamp, s);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ctx.Log("slice " + job.name + ": computed in " + experiment::Printf("%.1f s", secs));
+  return s;
+}
+
+// ---- stage 3: slices ----
+
+// What the figures and results stages read: the runs' series and the six Q-slices.
+struct StudyData {
+  std::vector<IterationSeries> series;      // seed 0 of each algorithm
+  std::vector<std::vector<double>> shares;  // per algorithm, per seed: share successful
+  std::unique_ptr<RunDirectory> real_run;   // real-dyn seed 0
+  std::vector<RetrainRecord> retrains;      // of real_run
+  CollapsePair pair;                        // Fig. 3's iterations i, j = i + 1
+  CachedSlice a, b, c, d, left, anti;       // Fig. 3 (a)-(d), Fig. 4 (a), (b)
+  const IterationSeries& real() const { return series[2]; }
+  QNetWeights Net(int i) const { return real_run->ReadIteration(i, false).fit.net; }
+};
+
+void ReadRuns(const Pipeline& ctx, StudyData* data) {
+  data->shares.assign(3, {});
   for (int a = 0; a < 3; ++a) {
-    for (int seed = 0; seed < p.seeds; ++seed) {
-      const std::string dir = SeedDir(o.out_dir, kAlgorithms[a], seed);
+    for (int seed = 0; seed < ctx.profile.seeds; ++seed) {
+      const std::string dir = ctx.SeedDir(kAlgorithms[a], seed);
       if (!RunDirectory::Exists(dir)) continue;
       const IterationSeries s = ReadIterationSeries(RunDirectory(dir));
-      shares[a].push_back(SuccessShare(s));
-      if (seed == 0) series.push_back(s);
+      data->shares[a].push_back(SuccessShare(s));
+      if (seed == 0) data->series.push_back(s);
     }
-    if (static_cast<int>(series.size()) != a + 1) {
-      throw StoreError(SeedDir(o.out_dir, kAlgorithms[a], 0) +
+    if (static_cast<int>(data->series.size()) != a + 1) {
+      throw StoreError(ctx.SeedDir(kAlgorithms[a], 0) +
                        ": no run (run without --figures-only first)");
     }
   }
-  const RunDirectory real_run(SeedDir(o.out_dir, "bsf-real", 0));
-  const IterationSeries& real = series[2];
-  const std::vector<RetrainRecord> retrains = real_run.ListRetrains();
-  const CollapsePair pair = PickCollapsePair(real);
-  if (pair.success < 0)
+  data->real_run = std::make_unique<RunDirectory>(ctx.SeedDir(Algorithm::kBsfRealDyn, 0));
+  data->retrains = data->real_run->ListRetrains();
+  data->pair = PickCollapsePair(data->real());
+  if (data->pair.success < 0)
     throw std::runtime_error("the real-dyn run needs at least two iterations for Fig. 3");
-  Log("Fig. 3 iterations: %s", pair.why);
+  ctx.Log("Fig. 3 iterations: " + data->pair.why);
+}
 
-  // nets: pi_i is greedy w.r.t. Q_i; the net fitted on pi_i's targets is Q_{i+1}
-  const int n_iter = static_cast<int>(real.iteration.size());
-  auto net_of = [&](int i) { return real_run.ReadIteration(i, false).fit.net; };
-  const int i = pair.success, j = pair.collapse;
-  auto pi_i = std::make_shared<GreedyNetPolicy>(net_of(i));
-  auto pi_j = std::make_shared<GreedyNetPolicy>(net_of(j));
+// Fig. 3 (d)'s window: (b) around its largest jump in the inner half of the angle range (near
+// +-T the jumps are the trivial ones into immediate failure), 50 of (b)'s steps wide.
+void MagnifiedWindow(const CachedSlice& b, double* lo, double* hi) {
   const double T = kThetaThreshold;
-  const std::string si = std::to_string(i), sj = std::to_string(j);
-  CachedSlice a_slice =
-      ThetaSlice(o.out_dir, "fig3a_pi" + si, *pi_i, "greedy:bsf-real/seed_0000/" + si, -T, T,
-                 p.slice_points, 1, p, o.threads);
-  CachedSlice b_slice =
-      ThetaSlice(o.out_dir, "fig3b_pi" + sj, *pi_j, "greedy:bsf-real/seed_0000/" + sj, -T, T,
-                 p.slice_points, 1, p, o.threads);
-  EpsilonGreedyPolicy eps(pi_i, 0.05);
-  CachedSlice c_slice =
-      ThetaSlice(o.out_dir, "fig3c_eps_pi" + si, eps, "epsilon0.05:bsf-real/seed_0000/" + si, -T, T,
-                 p.epsilon_points, p.epsilon_samples, p, o.threads);
-  // (d): (b) re-sampled at full resolution around its largest jump in the inner half of the
-  // angle range (near +-T the jumps are the trivial ones into immediate failure)
   double centre = 0;
-  for (const SliceJump& jump :
-       FindLargestJumps(b_slice.x, {b_slice.q.q_left, b_slice.q.q_right}, 64)) {
+  for (const SliceJump& jump : FindLargestJumps(b.x, {b.q.q_left, b.q.q_right}, 64)) {
     const double mid = 0.5 * (jump.x0 + jump.x1);
     if (std::abs(mid) <= T / 2) {
       centre = mid;
       break;
     }
   }
-  const double step = b_slice.x.size() > 1 ? b_slice.x[1] - b_slice.x[0] : 1e-3;
-  const double d_lo = std::max(-T, centre - 25 * step);
-  const double d_hi = std::min(T, centre + 25 * step);
-  CachedSlice d_slice =
-      ThetaSlice(o.out_dir, "fig3d_pi" + sj + "_magnified", *pi_j,
-                 "greedy:bsf-real/seed_0000/" + sj, d_lo, d_hi, p.magnify_points, 1, p, o.threads);
-  CachedSlice left = ThetaSlice(o.out_dir, "fig4a_left", PushLeftPolicy{}, "left", -T, T,
-                                p.slice_points, 1, p, o.threads);
-  CachedSlice anti = ThetaSlice(o.out_dir, "fig4b_antiangle", AntiAnglePolicy{}, "anti-angle", -T,
-                                T, p.slice_points, 1, p, o.threads);
+  const double step = b.x.size() > 1 ? b.x[1] - b.x[0] : 1e-3;
+  *lo = std::max(-T, centre - 25 * step);
+  *hi = std::min(T, centre + 25 * step);
+}
 
-  auto slice_data = [&](const CachedSlice& s, const std::string& policy, int fitted) {
-    QSliceData d;
-    d.policy = policy;
-    d.x = s.x;
-    d.truth = s.q;
-    if (fitted >= 0 && fitted < n_iter) {
-      d.fitted_name = "Q_" + std::to_string(fitted);
-      std::vector<CartPoleState> starts(s.x.size());
-      for (size_t k = 0; k < s.x.size(); ++k) starts[k].theta = s.x[k];
-      EvaluateNetAlong(net_of(fitted), starts, &d.fitted_left, &d.fitted_right);
-    }
-    return d;
-  };
+// The six slices; pi_i is greedy w.r.t. Q_i (the net fitted on pi_i's targets is Q_{i+1}).
+void SliceStage(const Pipeline& ctx, StudyData* data) {
+  const Profile& p = ctx.profile;
+  const double T = kThetaThreshold;
+  const int i = data->pair.success, j = data->pair.collapse;
+  const std::string si = std::to_string(i), sj = std::to_string(j);
+  const std::string run_id = "bsf-real/" + SeedDirName(0) + "/";
+  using experiment::BasePolicy;
+  const auto pi_i = experiment::MakePolicy({BasePolicy::kGreedyNet, data->Net(i), 0});
+  const auto pi_j = experiment::MakePolicy({BasePolicy::kGreedyNet, data->Net(j), 0});
+  const auto eps_i = experiment::MakePolicy({BasePolicy::kGreedyNet, data->Net(i), kFig3Epsilon});
+  const auto left = experiment::MakePolicy({BasePolicy::kLeft, {}, 0});
+  const auto anti = experiment::MakePolicy({BasePolicy::kAntiAngle, {}, 0});
+  const std::string greedy_i = "greedy:" + run_id + si, greedy_j = "greedy:" + run_id + sj;
+  data->a = ThetaSlice(ctx, {"fig3a_pi" + si, pi_i.get(), greedy_i, -T, T, p.slice_points});
+  data->b = ThetaSlice(ctx, {"fig3b_pi" + sj, pi_j.get(), greedy_j, -T, T, p.slice_points});
+  data->c = ThetaSlice(ctx, {"fig3c_eps_pi" + si, eps_i.get(), "epsilon0.05:" + run_id + si, -T, T,
+                             p.epsilon_points, p.epsilon_samples});
+  double d_lo, d_hi;
+  MagnifiedWindow(data->b, &d_lo, &d_hi);
+  data->d = ThetaSlice(
+      ctx, {"fig3d_pi" + sj + "_magnified", pi_j.get(), greedy_j, d_lo, d_hi, p.magnify_points});
+  data->left = ThetaSlice(ctx, {"fig4a_left", left.get(), "left", -T, T, p.slice_points});
+  data->anti =
+      ThetaSlice(ctx, {"fig4b_antiangle", anti.get(), "anti-angle", -T, T, p.slice_points});
+}
 
-  // 4. figures
+// ---- stage 4: figures ----
+
+// A slice as Fig. 3/4 panel data; `fitted` >= 0 adds Q_fitted's lines along it.
+QSliceData SliceData(const StudyData& data, const CachedSlice& s, const std::string& policy,
+                     int fitted) {
+  QSliceData d;
+  d.policy = policy;
+  d.x = s.x;
+  d.truth = s.q;
+  if (fitted >= 0 && fitted < static_cast<int>(data.real().iteration.size())) {
+    d.fitted_name = "Q_" + std::to_string(fitted);
+    std::vector<CartPoleState> starts(s.x.size());
+    for (size_t k = 0; k < s.x.size(); ++k) starts[k].theta = s.x[k];
+    EvaluateNetAlong(data.Net(fitted), starts, &d.fitted_left, &d.fitted_right);
+  }
+  return d;
+}
+
+Figure Fig1(const Profile& p, const StudyData& data) {
+  Figure f;
+  f.stem = "fig1";
+  f.columns = 3;
+  const char* stems[] = {"fig1a_nfq", "fig1b_bsf", "fig1c_bsf_real"};
+  for (int a = 0; a < 3; ++a) {
+    // one scale for all three panels: returns from 0 to the step cap
+    ui::PlotState state;
+    state.auto_fit = false;
+    state.limits.x = {-1, static_cast<double>(p.iterations)};
+    state.limits.y = {-0.03 * p.eval_max_steps, 1.05 * p.eval_max_steps};
+    f.panels.push_back(
+        {stems[a], PolicyPerformancePlot(data.series[a], kAlgorithmTitles[a]), state});
+  }
+  return f;
+}
+
+Figure Fig2(const Profile& p, const StudyData& data) {
+  Figure f;
+  f.stem = "fig2";
+  f.columns = 1;
+  f.panels.push_back({"fig2_retrain",
+                      RetrainPlot(data.real(), data.retrains, p.retrain_first, p.retrain_last,
+                                  "BSF-NFQ-real-dyn: original vs retrained on saved targets (" +
+                                      std::to_string(p.retrain_seeds) + " seeds)"),
+                      {}});
+  return f;
+}
+
+Figure Fig3(const StudyData& data) {
+  const int i = data.pair.success, j = data.pair.collapse;
+  const std::string si = std::to_string(i), sj = std::to_string(j);
+  Figure f;
+  f.stem = "fig3";
+  f.columns = 2;
+  f.panels.push_back(
+      {"fig3a",
+       QSlicePlot(SliceData(data, data.a, "pi_" + si, i + 1), "(a) policy from iteration " + si),
+       {}});
+  f.panels.push_back(
+      {"fig3b",
+       QSlicePlot(SliceData(data, data.b, "pi_" + sj, j + 1), "(b) policy from iteration " + sj),
+       {}});
+  f.panels.push_back({"fig3c",
+                      QSlicePlot(SliceData(data, data.c, "eps_pi_" + si, i + 1),
+                                 "(c) epsilon-greedy (0.05) policy from iteration " + si),
+                      {}});
+  f.panels.push_back({"fig3d",
+                      QSlicePlot(SliceData(data, data.d, "pi_" + sj, j + 1),
+                                 "(d) policy from iteration " + sj + " - magnified"),
+                      {}});
+  return f;
+}
+
+Figure Fig4(const StudyData& data) {
+  Figure f;
+  f.stem = "fig4";
+  f.columns = 2;
+  f.panels.push_back(
+      {"fig4a",
+       QSlicePlot(SliceData(data, data.left, "left", -1), "(a) policy that always pushes left"),
+       {}});
+  f.panels.push_back(
+      {"fig4b",
+       QSlicePlot(SliceData(data, data.anti, "anti", -1), "(b) policy against the pole angle"),
+       {}});
+  return f;
+}
+
+std::vector<std::string> FigureStage(const Pipeline& ctx, const StudyData& data) {
   render::FrameDriver driver(render::FrameDriverOptions{});
   std::vector<std::string> written;
-  const std::string fig_dir = o.out_dir + "/figures";
-  auto emit = [&](Figure f) {
-    f.panel_width = p.figure_width;
-    f.panel_height = p.figure_height;
-    for (auto& file : WriteFigure(f, fig_dir, driver)) written.push_back(file);
-  };
-  {
-    Figure f;
-    f.stem = "fig1";
-    f.columns = 3;
-    const char* stems[] = {"fig1a_nfq", "fig1b_bsf", "fig1c_bsf_real"};
-    for (int a = 0; a < 3; ++a) {
-      // one scale for all three panels: returns from 0 to the step cap
-      ui::PlotState state;
-      state.auto_fit = false;
-      state.limits.x = {-1, static_cast<double>(p.iterations)};
-      state.limits.y = {-0.03 * p.eval_max_steps, 1.05 * p.eval_max_steps};
-      f.panels.push_back({stems[a], PolicyPerformancePlot(series[a], kAlgorithmTitles[a]), state});
-    }
-    emit(f);
+  for (Figure f : {Fig1(ctx.profile, data), Fig2(ctx.profile, data), Fig3(data), Fig4(data)}) {
+    f.panel_width = ctx.profile.figure_width;
+    f.panel_height = ctx.profile.figure_height;
+    for (auto& file : WriteFigure(f, ctx.options.out_dir + "/figures", driver))
+      written.push_back(file);
   }
-  {
-    Figure f;
-    f.stem = "fig2";
-    f.columns = 1;
-    f.panels.push_back({"fig2_retrain",
-                        RetrainPlot(real, retrains, p.retrain_first, p.retrain_last,
-                                    "BSF-NFQ-real-dyn: original vs retrained on saved targets (" +
-                                        std::to_string(p.retrain_seeds) + " seeds)"),
-                        {}});
-    emit(f);
-  }
-  {
-    Figure f;
-    f.stem = "fig3";
-    f.columns = 2;
-    f.panels.push_back(
-        {"fig3a",
-         QSlicePlot(slice_data(a_slice, "pi_" + si, i + 1), "(a) policy from iteration " + si),
-         {}});
-    f.panels.push_back(
-        {"fig3b",
-         QSlicePlot(slice_data(b_slice, "pi_" + sj, j + 1), "(b) policy from iteration " + sj),
-         {}});
-    f.panels.push_back({"fig3c",
-                        QSlicePlot(slice_data(c_slice, "eps_pi_" + si, i + 1),
-                                   "(c) epsilon-greedy (0.05) policy from iteration " + si),
-                        {}});
-    f.panels.push_back({"fig3d",
-                        QSlicePlot(slice_data(d_slice, "pi_" + sj, j + 1),
-                                   "(d) policy from iteration " + sj + " - magnified"),
-                        {}});
-    emit(f);
-  }
-  {
-    Figure f;
-    f.stem = "fig4";
-    f.columns = 2;
-    f.panels.push_back(
-        {"fig4a",
-         QSlicePlot(slice_data(left, "left", -1), "(a) policy that always pushes left"),
-         {}});
-    f.panels.push_back(
-        {"fig4b",
-         QSlicePlot(slice_data(anti, "anti", -1), "(b) policy against the pole angle"),
-         {}});
-    emit(f);
-  }
+  return written;
+}
 
-  // 5. results.md
-  std::ostringstream md;
+// ---- stage 5: results ----
+
+std::string Fixed(double v, int digits) { return experiment::Printf("%.*f", digits, v); }
+
+double Mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0 : s / v.size();
+}
+
+double Std(const std::vector<double>& v) {
+  if (v.size() < 2) return 0;
+  const double m = Mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / (v.size() - 1));
+}
+
+void WriteShares(const Profile& p, const StudyData& data, std::ostringstream& md) {
   md << "# qscope reproduction: profile `" << p.name << "`\n\n";
   md << "qscope " << kVersion << "; " << p.iterations << " iterations x " << p.seeds
      << " seed(s) per algorithm, data set " << p.dataset_size << " transitions, K = " << p.horizon
@@ -388,25 +440,31 @@ std::vector<std::string> Reproduce(const ReproduceOptions& o, const StepRunner& 
   md << "| algorithm | per seed | mean | std over seeds | paper |\n|---|---|---|---|---|\n";
   const char* paper_share[] = {"not given (least robust)", "not given (between)", "28%"};
   for (int a = 0; a < 3; ++a) {
+    const std::vector<double>& shares = data.shares[a];
     std::string per_seed;
-    for (double s : shares[a]) per_seed += (per_seed.empty() ? "" : ", ") + Fixed(100 * s, 0) + "%";
-    md << "| " << kAlgorithmTitles[a] << " | " << per_seed << " | "
-       << Fixed(100 * Mean(shares[a]), 1) << "% | " << Fixed(100 * Std(shares[a]), 1) << "% | "
-       << paper_share[a] << " |\n";
+    for (double s : shares) per_seed += (per_seed.empty() ? "" : ", ") + Fixed(100 * s, 0) + "%";
+    md << "| " << kAlgorithmTitles[a] << " | " << per_seed << " | " << Fixed(100 * Mean(shares), 1)
+       << "% | " << Fixed(100 * Std(shares), 1) << "% | " << paper_share[a] << " |\n";
   }
+}
+
+void WriteRetrainTable(const StudyData& data, std::ostringstream& md) {
   md << "\n## Retraining on saved targets (Fig. 2, real-dyn seed 0)\n\n";
   md << "| iteration | original | retrains | median | q1 | q3 | min | max | successful |\n"
         "|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& r : SummarizeRetrains(real, retrains)) {
+  for (const auto& r : SummarizeRetrains(data.real(), data.retrains)) {
     md << "| " << r.iteration << " | " << Fixed(r.original, 1) << " | " << r.count << " | "
        << Fixed(r.median, 1) << " | " << Fixed(r.q1, 1) << " | " << Fixed(r.q3, 1) << " | "
        << Fixed(r.min, 1) << " | " << Fixed(r.max, 1) << " | " << Fixed(100 * r.share_successful, 0)
        << "% |\n";
   }
+}
+
+void WriteJumpTable(const StudyData& data, std::ostringstream& md) {
   md << "\n## Q-slices: discontinuities (jumps between neighbouring points > " << kJumpThreshold
      << ")\n\n";
-  md << "Fig. 3 uses iterations " << i << " and " << j << " of the real-dyn run: " << pair.why
-     << ".\n\n";
+  md << "Fig. 3 uses iterations " << data.pair.success << " and " << data.pair.collapse
+     << " of the real-dyn run: " << data.pair.why << ".\n\n";
   md << "| slice | points | jumps > " << kJumpThreshold
      << " | largest jump | at theta |\n|---|---|---|---|---|\n";
   struct Row {
@@ -414,19 +472,48 @@ std::vector<std::string> Reproduce(const ReproduceOptions& o, const StepRunner& 
     const CachedSlice* s;
   };
   for (const Row& r :
-       {Row{"Fig. 3a greedy pi_i", &a_slice}, Row{"Fig. 3b greedy pi_i+1", &b_slice},
-        Row{"Fig. 3c epsilon-greedy pi_i", &c_slice}, Row{"Fig. 3d magnified", &d_slice},
-        Row{"Fig. 4a always-left", &left}, Row{"Fig. 4b anti-angle", &anti}}) {
+       {Row{"Fig. 3a greedy pi_i", &data.a}, Row{"Fig. 3b greedy pi_i+1", &data.b},
+        Row{"Fig. 3c epsilon-greedy pi_i", &data.c}, Row{"Fig. 3d magnified", &data.d},
+        Row{"Fig. 4a always-left", &data.left}, Row{"Fig. 4b anti-angle", &data.anti}}) {
     const JumpSummary js = SummarizeJumps(r.s->x, r.s->q, kJumpThreshold);
     md << "| " << r.name << " | " << r.s->x.size() << " | " << js.count_above << " | "
        << Fixed(js.largest, 3) << " | " << Fixed(js.largest_at, 6) << " |\n";
   }
-  const double minutes =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() / 60;
+}
+
+// Writes DIR/results.md and returns its path; `minutes` is this invocation's wall-clock.
+std::string ResultsStage(const Pipeline& ctx, const StudyData& data, double minutes) {
+  std::ostringstream md;
+  WriteShares(ctx.profile, data, md);
+  WriteRetrainTable(data, md);
+  WriteJumpTable(data, md);
   md << "\nThis invocation took " << Fixed(minutes, 1) << " minutes"
-     << (o.figures_only ? " (figures only)" : "") << ".\n";
-  WriteFileAtomic(o.out_dir + "/results.md", md.str());
-  written.push_back(o.out_dir + "/results.md");
+     << (ctx.options.figures_only ? " (figures only)" : "") << ".\n";
+  const std::string path = ctx.options.out_dir + "/results.md";
+  WriteFileAtomic(path, md.str());
+  return path;
+}
+
+}  // namespace
+
+// ---- Reproduce ----
+
+std::vector<std::string> Reproduce(const ReproduceOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const Pipeline ctx{options};
+  MakeDirectories(options.out_dir + "/data");
+  MakeDirectories(options.out_dir + "/figures");
+  if (!options.figures_only) {
+    TrainStage(ctx);
+    RetrainStage(ctx);
+  }
+  StudyData data;
+  ReadRuns(ctx, &data);
+  SliceStage(ctx, &data);
+  std::vector<std::string> written = FigureStage(ctx, data);
+  const double minutes =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60;
+  written.push_back(ResultsStage(ctx, data, minutes));
   return written;
 }
 

@@ -1,6 +1,7 @@
 // `qscope reproduce`: every computation the paper's figures need, resumable, then the figures
-// and results.md. Training and retraining run as `qscope train` / `qscope retrain` steps (each
-// resumable on its own); slices are cached as .npy with a JSON stamp of their parameters.
+// and results.md, in five named stages: train (experiment/train.h, a study per algorithm),
+// retrain (experiment/retrain.h), slices (cached as .npy with a JSON stamp of their
+// parameters), figures, results. All in-process; each stage resumes what it finds on disk.
 //
 // Output layout (DIR):
 //   runs/<algo>/seed_SSSS/    run directories (docs/run_directory.md)
@@ -9,9 +10,10 @@
 //   results.md                the numbers table
 #pragma once
 
-#include <functional>
 #include <string>
 #include <vector>
+
+#include "experiment/job.h"
 
 namespace qscope::figures {
 
@@ -43,15 +45,13 @@ std::vector<std::string> ProfileNames();
 struct ReproduceOptions {
   Profile profile;
   std::string out_dir;
-  int threads = 0;
-  bool figures_only = false;  // skip training/retraining; use what DIR holds
+  int threads = 0;              // 0 = all cores; results do not depend on it
+  bool figures_only = false;    // skip training/retraining; use what DIR holds
+  experiment::ProgressLog log;  // progress lines of every stage; empty = quiet
 };
 
-// Runs a qscope subcommand (argv without the program name); returns its exit code.
-using StepRunner = std::function<int(const std::vector<std::string>& args)>;
-
-// Runs the whole pipeline; progress goes to stderr. Throws on failure (a failing step names
-// itself). Returns the files written by the figure stage.
-std::vector<std::string> Reproduce(const ReproduceOptions& options, const StepRunner& run_step);
+// Runs the whole pipeline. Throws on failure (RequestError, StoreError or std::runtime_error
+// naming the stage's problem). Returns the files written by the figure and results stages.
+std::vector<std::string> Reproduce(const ReproduceOptions& options);
 
 }  // namespace qscope::figures
