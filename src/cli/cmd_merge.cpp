@@ -78,32 +78,33 @@ bool IsStudy(const std::string& dir) {
   return false;
 }
 
+// The base run of a merge: a copy of `first` without its retrain results (merged after), with
+// run.json copied last so the copy reads as a run only when complete.
+void CopyBaseRun(const std::string& first, const std::string& out) {
+  RunDirectory(first).CountCompleteIterations();  // validates
+  const fs::path tmp = out + ".merge-tmp";
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp, ec);
+  for (const auto& it : fs::directory_iterator(first)) {
+    const std::string name = it.path().filename().string();
+    if (name == "retrain" || name == "retrain.csv" || name == "run.json") continue;
+    fs::copy(it.path(), tmp / name, fs::copy_options::recursive, ec);
+    if (ec) throw StoreError((tmp / name).string() + ": cannot copy: " + ec.message());
+  }
+  fs::copy(fs::path(first) / "run.json", tmp / "run.json", ec);
+  if (ec) throw StoreError((tmp / "run.json").string() + ": cannot copy: " + ec.message());
+  if (fs::exists(out) && fs::is_empty(out)) fs::remove(out, ec);
+  fs::rename(tmp, out, ec);
+  if (ec) throw UsageError("--out", out, "cannot create: " + ec.message());
+}
+
 void MergeRuns(const MergeArgs& a) {
   for (const auto& p : a.parts) {
     RunDirectory part(p);
     part.ListRetrains();  // validates
   }
-  if (!RunDirectory::Exists(a.out)) {
-    // the base run: everything but retrain results, which are merged below
-    const RunDirectory first(a.parts[0]);
-    first.CountCompleteIterations();
-    const fs::path tmp = a.out + ".merge-tmp";
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    fs::create_directories(tmp, ec);
-    for (const auto& it : fs::directory_iterator(a.parts[0])) {
-      const std::string name = it.path().filename().string();
-      if (name == "retrain" || name == "retrain.csv" || name == "run.json") continue;
-      fs::copy(it.path(), tmp / name, fs::copy_options::recursive, ec);
-      if (ec) throw StoreError((tmp / name).string() + ": cannot copy: " + ec.message());
-    }
-    fs::copy(fs::path(a.parts[0]) / "run.json", tmp / "run.json",
-             ec);  // last: marks the run complete
-    if (ec) throw StoreError((tmp / "run.json").string() + ": cannot copy: " + ec.message());
-    if (fs::exists(a.out) && fs::is_empty(a.out)) fs::remove(a.out, ec);
-    fs::rename(tmp, a.out, ec);
-    if (ec) throw UsageError("--out", a.out, "cannot create: " + ec.message());
-  }
+  if (!RunDirectory::Exists(a.out)) CopyBaseRun(a.parts[0], a.out);
   const RunDirectory out(a.out);
   int copied = 0;
   for (const auto& p : a.parts) {

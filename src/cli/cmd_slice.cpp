@@ -24,8 +24,7 @@ struct SliceArgs {
   std::string out;
 };
 
-void RunSlice(const SliceArgs& a) {
-  auto policy = BuildPolicy(a.policy);
+SliceSpec SpecFromArgs(const SliceArgs& a) {
   SliceSpec spec;
   if (!ParseStateVariable(a.sweep.c_str(), &spec.sweep)) {
     throw UsageError("--sweep", a.sweep, "unknown state variable (x, x_dot, theta, theta_dot)");
@@ -40,27 +39,27 @@ void RunSlice(const SliceArgs& a) {
   DefaultSweepRange(spec.sweep, &spec.lo, &spec.hi);
   if (!a.range.empty()) ParseRange("--range", a.range, &spec.lo, &spec.hi);
   spec.points = a.points;
+  return spec;
+}
+
+QValueOptions OptionsFromArgs(const SliceArgs& a) {
   if (a.horizon <= 0) throw UsageError("--horizon", std::to_string(a.horizon), "must be positive");
   if (!(a.gamma > 0 && a.gamma <= 1))
     throw UsageError("--gamma", FormatDouble(a.gamma), "must be in (0, 1]");
   if (a.samples < 1) throw UsageError("--samples", std::to_string(a.samples), "must be at least 1");
-  if (a.out.empty()) throw UsageError("--out is required");
-  RequireWritableFile("--out", a.out);
-
   QValueOptions opt;
   static_cast<RolloutControl&>(opt) = ParseRolloutControl(a.control);
   opt.horizon = a.horizon;
   opt.gamma = a.gamma;
   opt.samples = a.samples;
   opt.seed = a.seed;
-  std::atomic<int64_t> done{0};
-  opt.lanes_done = &done;
-  const auto starts = SliceStarts(spec);
-  const bool stochastic = policy->IsStochastic();
-  const int64_t lanes = static_cast<int64_t>(starts.size()) * 2 * (stochastic ? a.samples : 1);
-  QValues q;
-  RunWithProgress("slice", lanes, done, [&] { q = ComputeQValues(*policy, starts, opt); });
+  return opt;
+}
 
+// The swept value and both Q-values per row (and their standard errors for stochastic
+// policies), shortest round-trip text.
+std::string SliceCsv(const SliceArgs& a, const SliceSpec& spec,
+                     const std::vector<CartPoleState>& starts, const QValues& q, bool stochastic) {
   std::string csv =
       a.sweep + ",q_left,q_right" + (stochastic ? ",q_left_sem,q_right_sem" : "") + "\n";
   csv.reserve(csv.size() + starts.size() * (stochastic ? 100 : 60));
@@ -80,7 +79,23 @@ void RunSlice(const SliceArgs& a) {
     *p++ = '\n';
     csv.append(line, p);
   }
-  WriteFileAtomic(a.out, csv);
+  return csv;
+}
+
+void RunSlice(const SliceArgs& a) {
+  auto policy = BuildPolicy(a.policy);
+  const SliceSpec spec = SpecFromArgs(a);
+  QValueOptions opt = OptionsFromArgs(a);
+  if (a.out.empty()) throw UsageError("--out is required");
+  RequireWritableFile("--out", a.out);
+  std::atomic<int64_t> done{0};
+  opt.lanes_done = &done;
+  const auto starts = SliceStarts(spec);
+  const bool stochastic = policy->IsStochastic();
+  const int64_t lanes = static_cast<int64_t>(starts.size()) * 2 * (stochastic ? a.samples : 1);
+  QValues q;
+  RunWithProgress("slice", lanes, done, [&] { q = ComputeQValues(*policy, starts, opt); });
+  WriteFileAtomic(a.out, SliceCsv(a, spec, starts, q, stochastic));
   std::printf("wrote %s: %d points of %s in [%s, %s], policy %s, K=%d, gamma=%s, %lld steps\n",
               a.out.c_str(), a.points, a.sweep.c_str(), FormatDouble(spec.lo).c_str(),
               FormatDouble(spec.hi).c_str(), policy->Describe().c_str(), a.horizon,

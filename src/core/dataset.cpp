@@ -3,15 +3,15 @@
 #include <stdexcept>
 
 #include "core/cartpole_step.h"
+#include "core/evaluate.h"
 #include "core/reward.h"
 #include "core/rng.h"
 
 namespace qscope {
 
-TransitionDataset CollectRandomDataset(int size, uint64_t seed) {
-  if (size <= 0) throw std::invalid_argument("CollectRandomDataset: size must be positive");
-  TransitionDataset d;
-  d.seed = seed;
+namespace {
+
+void Reserve(int size, TransitionDataset& d) {
   d.state.reserve(size);
   d.action.reserve(size);
   d.reward.reserve(size);
@@ -20,16 +20,17 @@ TransitionDataset CollectRandomDataset(int size, uint64_t seed) {
   d.truncated.reserve(size);
   d.episode.reserve(size);
   d.step.reserve(size);
+}
+
+}  // namespace
+
+TransitionDataset CollectRandomDataset(int size, uint64_t seed) {
+  if (size <= 0) throw std::invalid_argument("CollectRandomDataset: size must be positive");
+  TransitionDataset d;
+  d.seed = seed;
+  Reserve(size, d);
   Rng rng(seed);
-  auto reset = [&rng] {
-    CartPoleState s;
-    s.x = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
-    s.x_dot = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
-    s.theta = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
-    s.theta_dot = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
-    return s;
-  };
-  CartPoleState s = reset();
+  CartPoleState s = DrawResetState(rng);
   int episode = 0, t = 0;
   for (int i = 0; i < size; ++i) {
     const int a = rng.Bit();
@@ -45,7 +46,7 @@ TransitionDataset CollectRandomDataset(int size, uint64_t seed) {
     d.episode.push_back(episode);
     d.step.push_back(t);
     if (terminated || truncated) {
-      s = reset();
+      s = DrawResetState(rng);
       ++episode;
       t = 0;
     } else {

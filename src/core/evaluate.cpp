@@ -8,15 +8,20 @@
 
 namespace qscope {
 
+CartPoleState DrawResetState(Rng& rng) {
+  CartPoleState s;
+  s.x = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
+  s.x_dot = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
+  s.theta = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
+  s.theta_dot = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
+  return s;
+}
+
 std::vector<CartPoleState> SampleResetStates(int n, uint64_t seed) {
   std::vector<CartPoleState> states(n);
   for (int i = 0; i < n; ++i) {
     Rng rng(DeriveSeed(seed, {0, static_cast<uint64_t>(i)}));
-    CartPoleState& s = states[i];
-    s.x = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
-    s.x_dot = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
-    s.theta = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
-    s.theta_dot = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
+    states[i] = DrawResetState(rng);
   }
   return states;
 }

@@ -7,6 +7,7 @@
 
 #include "core/cartpole.h"
 #include "core/policy.h"
+#include "core/rng.h"
 #include "core/rollout.h"
 
 namespace qscope {
@@ -30,6 +31,10 @@ struct EvaluationSummary {
   double fraction_full = 0;  // share of episodes that reach max_steps without terminating
   bool successful = false;   // every episode reaches max_steps
 };
+
+// One state of CartPole's reset distribution U[-0.05, 0.05]^4: x, x_dot, theta, theta_dot drawn
+// from `rng` in that order (Gymnasium's reset; the data set's episodes start so as well).
+CartPoleState DrawResetState(Rng& rng);
 
 // `n` start states from U[-0.05, 0.05]^4, state i from its own stream (see EvaluationOptions).
 std::vector<CartPoleState> SampleResetStates(int n, uint64_t seed);

@@ -96,25 +96,54 @@ std::string EncodeNpy(const NpyArray& array) {
   return out;
 }
 
-NpyArray DecodeNpy(const std::string& bytes, const std::string& name) {
+namespace {
+
+// The header's text after the magic and version: *offset is where it starts, *header_len its
+// length (version 1: 2-byte length, versions 2 and 3: 4-byte length, little-endian).
+void HeaderBounds(const std::string& bytes, const std::string& name, size_t* offset,
+                  size_t* header_len) {
   if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0) {
     throw StoreError(name + ": not a .npy file (bad magic)");
   }
   const int major = static_cast<unsigned char>(bytes[6]);
-  size_t header_len = 0, offset = 0;
   if (major == 1) {
-    header_len = static_cast<unsigned char>(bytes[8]) | (static_cast<unsigned char>(bytes[9]) << 8);
-    offset = 10;
+    *header_len =
+        static_cast<unsigned char>(bytes[8]) | (static_cast<unsigned char>(bytes[9]) << 8);
+    *offset = 10;
   } else if (major == 2 || major == 3) {
     if (bytes.size() < 12) throw StoreError(name + ": truncated .npy header");
-    header_len = 0;
+    *header_len = 0;
     for (int i = 0; i < 4; ++i)
-      header_len |= static_cast<size_t>(static_cast<unsigned char>(bytes[8 + i])) << (8 * i);
-    offset = 12;
+      *header_len |= static_cast<size_t>(static_cast<unsigned char>(bytes[8 + i])) << (8 * i);
+    *offset = 12;
   } else {
     throw StoreError(name + ": unsupported .npy version " + std::to_string(major));
   }
-  if (bytes.size() < offset + header_len) throw StoreError(name + ": truncated .npy header");
+  if (bytes.size() < *offset + *header_len) throw StoreError(name + ": truncated .npy header");
+}
+
+// "(3, 5)", "(7,)", "()" -> dimensions.
+std::vector<int64_t> ParseShape(const std::string& shape, const std::string& name) {
+  std::vector<int64_t> dims;
+  std::istringstream ss(shape);
+  std::string tok;
+  while (std::getline(ss, tok, ',')) {
+    const size_t b = tok.find_first_not_of(' ');
+    if (b == std::string::npos) continue;
+    char* end = nullptr;
+    const long long v = std::strtoll(tok.c_str() + b, &end, 10);
+    if (v < 0 || (end && *end != '\0' && *end != ' '))
+      throw StoreError(name + ": bad shape (" + shape + ")");
+    dims.push_back(v);
+  }
+  return dims;
+}
+
+}  // namespace
+
+NpyArray DecodeNpy(const std::string& bytes, const std::string& name) {
+  size_t offset = 0, header_len = 0;
+  HeaderBounds(bytes, name, &offset, &header_len);
   const std::string header = bytes.substr(offset, header_len);
   NpyArray a;
   std::string fortran, shape;
@@ -127,17 +156,7 @@ NpyArray DecodeNpy(const std::string& bytes, const std::string& name) {
       a.dtype != "|u1") {
     throw StoreError(name + ": unsupported dtype " + a.dtype);
   }
-  std::istringstream ss(shape);
-  std::string tok;
-  while (std::getline(ss, tok, ',')) {
-    const size_t b = tok.find_first_not_of(' ');
-    if (b == std::string::npos) continue;
-    char* end = nullptr;
-    const long long v = std::strtoll(tok.c_str() + b, &end, 10);
-    if (v < 0 || (end && *end != '\0' && *end != ' '))
-      throw StoreError(name + ": bad shape (" + shape + ")");
-    a.shape.push_back(v);
-  }
+  a.shape = ParseShape(shape, name);
   const size_t need = static_cast<size_t>(a.NumElements()) * a.ItemSize();
   const size_t have = bytes.size() - offset - header_len;
   if (have != need) {
