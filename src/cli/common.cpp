@@ -1,10 +1,17 @@
+// Section index: policies | states and ranges | rollout control | numbers as text | progress
 #include "cli/common.h"
 
+#include <unistd.h>
+
 #include <charconv>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include "cli/command.h"
 #include "experiment/job.h"
@@ -25,6 +32,8 @@ bool ParseFiniteDouble(const std::string& text, double* out) {
 }
 
 }  // namespace
+
+// ---- policies ----
 
 void AddPolicyOptions(CLI::App& cmd, PolicyArgs& args) {
   cmd.add_option("--policy", args.name,
@@ -82,6 +91,8 @@ std::shared_ptr<const Policy> BuildPolicy(const PolicyArgs& args) {
   return experiment::MakePolicy(spec);
 }
 
+// ---- states and ranges ----
+
 CartPoleState ParseStateAssignments(const std::string& flag, const std::string& text,
                                     bool* assigned) {
   CartPoleState s;
@@ -134,6 +145,8 @@ void RequireWritableFile(const std::string& flag, const std::string& path) {
   }
 }
 
+// ---- rollout control ----
+
 void AddRolloutControlOptions(CLI::App& cmd, RolloutControlArgs& args) {
   cmd.add_option("--threads", args.threads, "Worker threads (0 = all cores)")
       ->capture_default_str();
@@ -156,6 +169,8 @@ RolloutControl ParseRolloutControl(const RolloutControlArgs& args) {
   return control;
 }
 
+// ---- numbers as text ----
+
 std::string FormatDouble(double v) {
   char buf[32];
   return std::string(buf, AppendDouble(buf, v));
@@ -166,18 +181,59 @@ char* AppendDouble(char* out, double v) {
   return std::to_chars(out, out + 32, v).ptr;
 }
 
-}  // namespace qscope::cli
-
-#include <unistd.h>
-
-#include <chrono>
-#include <condition_variable>
-#include <mutex>
-#include <thread>
-
-namespace qscope::cli {
+// ---- progress ----
 
 void PrintProgressLine(const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); }
+
+namespace {
+
+// Prints "label: done/total (pct) elapsed, left" about twice a second on its own thread until
+// stopped (at the latest when destroyed, so an exception never leaves the thread running).
+class ProgressReporter {
+ public:
+  ProgressReporter(const std::string& label, int64_t total, const std::atomic<int64_t>& done)
+      : label_(label), total_(total), done_(done), thread_([this] { Loop(); }) {}
+  ~ProgressReporter() { Stop(); }
+
+  void Stop() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      finished_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+
+  void Print(bool final_line) const {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const int64_t d = done_.load();
+    const double frac = static_cast<double>(d) / total_;
+    const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0;
+    std::fprintf(stderr, "\r%s: %lld/%lld (%.0f%%) %.1fs elapsed, %.1fs left%s", label_.c_str(),
+                 static_cast<long long>(d), static_cast<long long>(total_), 100 * frac, elapsed,
+                 eta, final_line ? "\n" : "   ");
+    std::fflush(stderr);
+  }
+
+ private:
+  void Loop() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!wake_.wait_for(lock, std::chrono::milliseconds(500), [&] { return finished_; }))
+      Print(false);
+  }
+
+  const std::string label_;
+  const int64_t total_;
+  const std::atomic<int64_t>& done_;
+  const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool finished_ = false;
+  std::thread thread_;  // last: starts once everything above is initialised
+};
+
+}  // namespace
 
 void RunWithProgress(const std::string& label, int64_t total, std::atomic<int64_t>& done,
                      const std::function<void()>& work) {
@@ -187,45 +243,16 @@ void RunWithProgress(const std::string& label, int64_t total, std::atomic<int64_
     work();
     return;
   }
-  const auto start = std::chrono::steady_clock::now();
-  std::mutex m;
-  std::condition_variable cv;
-  bool finished = false;
-  auto print = [&](bool final_line) {
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const int64_t d = done.load();
-    const double frac = static_cast<double>(d) / total;
-    const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0;
-    std::fprintf(stderr, "\r%s: %lld/%lld (%.0f%%) %.1fs elapsed, %.1fs left%s", label.c_str(),
-                 static_cast<long long>(d), static_cast<long long>(total), 100 * frac, elapsed, eta,
-                 final_line ? "\n" : "   ");
-    std::fflush(stderr);
-  };
-  std::thread reporter([&] {
-    std::unique_lock<std::mutex> lock(m);
-    while (!cv.wait_for(lock, std::chrono::milliseconds(500), [&] { return finished; }))
-      print(false);
-  });
+  ProgressReporter reporter(label, total, done);
   try {
     work();
   } catch (...) {
-    {
-      std::lock_guard<std::mutex> lock(m);
-      finished = true;
-    }
-    cv.notify_all();
-    reporter.join();
-    std::fprintf(stderr, "\n");
+    reporter.Stop();
+    std::fprintf(stderr, "\n");  // end the progress line before the error is reported
     throw;
   }
-  {
-    std::lock_guard<std::mutex> lock(m);
-    finished = true;
-  }
-  cv.notify_all();
-  reporter.join();
-  print(true);
+  reporter.Stop();
+  reporter.Print(true);
 }
 
 }  // namespace qscope::cli

@@ -1,7 +1,13 @@
-// Shared command-line pieces: policy selection, state parsing, validated numbers, output.
+// Shared command-line pieces: policy selection, state parsing, validated numbers, output,
+// progress.
+//
+// Section index: policies | states and ranges | rollout control | numbers as text | progress
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -10,6 +16,8 @@
 #include "core/rollout.h"
 
 namespace qscope::cli {
+
+// ---- policies ----
 
 // --policy NAME [--epsilon E]: the simple policies of the paper, optionally epsilon-greedy;
 // or --run DIR --iteration I [--retrain-seed J]: greedy w.r.t. a trained net of a run
@@ -27,6 +35,8 @@ void AddPolicyOptions(CLI::App& cmd, PolicyArgs& args);
 // Builds the policy; throws UsageError naming the flag for unknown names or bad epsilon.
 std::shared_ptr<const Policy> BuildPolicy(const PolicyArgs& args);
 
+// ---- states and ranges ----
+
 // Parses "x=0,x_dot=0.1,theta_dot=0" (any subset of the four names, each at most once).
 // Unnamed variables are 0. Throws UsageError naming `flag`.
 CartPoleState ParseStateAssignments(const std::string& flag, const std::string& text,
@@ -38,6 +48,8 @@ void ParseRange(const std::string& flag, const std::string& text, double* lo, do
 // Fails with a UsageError naming `flag` when the file cannot be created.
 void RequireWritableFile(const std::string& flag, const std::string& path);
 
+// ---- rollout control ----
+
 // --threads N --trig exact|simd: how a rollout job runs (RolloutControl, core/rollout.h).
 struct RolloutControlArgs {
   int threads = 0;  // 0 = all cores
@@ -48,17 +60,14 @@ void AddRolloutControlOptions(CLI::App& cmd, RolloutControlArgs& args);
 // flag otherwise.
 RolloutControl ParseRolloutControl(const RolloutControlArgs& args);
 
+// ---- numbers as text ----
+
 // Shortest text that reads back to the same double.
 std::string FormatDouble(double v);
 // Writes the same text at `out` (room for 32 chars) and returns the end; for bulk CSV output.
 char* AppendDouble(char* out, double v);
 
-}  // namespace qscope::cli
-
-#include <atomic>
-#include <functional>
-
-namespace qscope::cli {
+// ---- progress ----
 
 // Prints one progress line of a library job (experiment/job.h) to stderr.
 void PrintProgressLine(const std::string& line);
