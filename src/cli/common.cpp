@@ -1,12 +1,21 @@
+// Section index: policies | states and ranges | rollout control | numbers as text | progress
 #include "cli/common.h"
 
+#include <unistd.h>
+
 #include <charconv>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include "cli/command.h"
+#include "experiment/job.h"
+#include "experiment/policy_spec.h"
 #include "store/atomic_file.h"
 #include "store/run_dir.h"
 
@@ -24,6 +33,8 @@ bool ParseFiniteDouble(const std::string& text, double* out) {
 
 }  // namespace
 
+// ---- policies ----
+
 void AddPolicyOptions(CLI::App& cmd, PolicyArgs& args) {
   cmd.add_option("--policy", args.name,
                  "Policy: left (always push left) or anti-angle (push 1 iff theta > 0)")
@@ -39,47 +50,48 @@ void AddPolicyOptions(CLI::App& cmd, PolicyArgs& args) {
       ->capture_default_str();
 }
 
+namespace {
+
+// --run DIR --iteration I [--retrain-seed J]: the net, with errors naming the flag.
+QNetWeights NetFromArgs(const PolicyArgs& args) {
+  if (args.name_given) throw UsageError("--policy", args.name, "cannot be combined with --run");
+  if (args.iteration < 0)
+    throw UsageError("--iteration", std::to_string(args.iteration),
+                     "is required with --run (>= 0)");
+  if (!RunDirectory::Exists(args.run))
+    throw UsageError("--run", args.run, "no run.json (not a run directory)");
+  try {
+    return experiment::ReadRunNet(RunDirectory(args.run), args.iteration, args.retrain_seed);
+  } catch (const experiment::RequestError& e) {
+    if (e.reason() == experiment::RequestError::Reason::kNoRetrain) {
+      throw UsageError("--retrain-seed", std::to_string(args.retrain_seed),
+                       "no such retrained net in " + e.detail());
+    }
+    throw UsageError("--iteration", std::to_string(args.iteration),
+                     "is not a complete iteration of " + args.run);
+  }
+}
+
+}  // namespace
+
 std::shared_ptr<const Policy> BuildPolicy(const PolicyArgs& args) {
-  std::shared_ptr<const Policy> base;
+  experiment::PolicySpec spec;
   if (!args.run.empty()) {
-    if (args.name_given) throw UsageError("--policy", args.name, "cannot be combined with --run");
-    if (args.iteration < 0)
-      throw UsageError("--iteration", std::to_string(args.iteration),
-                       "is required with --run (>= 0)");
-    if (!RunDirectory::Exists(args.run))
-      throw UsageError("--run", args.run, "no run.json (not a run directory)");
-    const RunDirectory run(args.run);
-    if (args.iteration >= run.config().iterations ||
-        !PathExists(run.IterationDir(args.iteration) + "/iteration.json")) {
-      throw UsageError("--iteration", std::to_string(args.iteration),
-                       "is not a complete iteration of " + args.run);
-    }
-    if (args.retrain_seed >= 0) {
-      if (!run.HasRetrain(args.iteration, args.retrain_seed)) {
-        throw UsageError(
-            "--retrain-seed", std::to_string(args.retrain_seed),
-            "no such retrained net in " + run.RetrainDir(args.iteration, args.retrain_seed));
-      }
-      base = std::make_shared<GreedyNetPolicy>(
-          run.ReadRetrain(args.iteration, args.retrain_seed).fit.net);
-    } else {
-      base = std::make_shared<GreedyNetPolicy>(run.ReadIteration(args.iteration, false).fit.net);
-    }
+    spec.base = experiment::BasePolicy::kGreedyNet;
+    spec.net = NetFromArgs(args);
   } else if (args.iteration >= 0 || args.retrain_seed >= 0) {
     throw UsageError("--iteration", std::to_string(args.iteration), "needs --run DIR");
-  } else if (args.name == "left") {
-    base = std::make_shared<PushLeftPolicy>();
-  } else if (args.name == "anti-angle") {
-    base = std::make_shared<AntiAnglePolicy>();
-  } else {
+  } else if (!experiment::ParseBasePolicy(args.name, &spec.base)) {
     throw UsageError("--policy", args.name, "unknown policy (expected left or anti-angle)");
   }
   if (!(args.epsilon >= 0 && args.epsilon <= 1)) {
     throw UsageError("--epsilon", FormatDouble(args.epsilon), "must be in [0, 1]");
   }
-  if (args.epsilon > 0) return std::make_shared<EpsilonGreedyPolicy>(base, args.epsilon);
-  return base;
+  spec.epsilon = args.epsilon;
+  return experiment::MakePolicy(spec);
 }
+
+// ---- states and ranges ----
 
 CartPoleState ParseStateAssignments(const std::string& flag, const std::string& text,
                                     bool* assigned) {
@@ -133,15 +145,31 @@ void RequireWritableFile(const std::string& flag, const std::string& path) {
   }
 }
 
-TrigMode ParseTrigFlag(const std::string& text) {
-  TrigMode mode;
-  if (!ParseTrigMode(text.c_str(), &mode))
-    throw UsageError("--trig", text, "expected exact or simd");
-  if (mode == TrigMode::kSimd && !HasSimdTrig()) {
-    throw UsageError("--trig", text, "this build has no SIMD path (configure with libsleef-dev)");
-  }
-  return mode;
+// ---- rollout control ----
+
+void AddRolloutControlOptions(CLI::App& cmd, RolloutControlArgs& args) {
+  cmd.add_option("--threads", args.threads, "Worker threads (0 = all cores)")
+      ->capture_default_str();
+  cmd.add_option(
+         "--trig", args.trig,
+         "sin/cos: exact (libm, bit-exact with Gymnasium) or simd (SLEEF, faster, <= 1 ulp)")
+      ->capture_default_str();
 }
+
+RolloutControl ParseRolloutControl(const RolloutControlArgs& args) {
+  if (args.threads < 0) throw UsageError("--threads", std::to_string(args.threads), "must be >= 0");
+  RolloutControl control;
+  control.num_threads = args.threads;
+  if (!ParseTrigMode(args.trig.c_str(), &control.trig))
+    throw UsageError("--trig", args.trig, "expected exact or simd");
+  if (control.trig == TrigMode::kSimd && !HasSimdTrig()) {
+    throw UsageError("--trig", args.trig,
+                     "this build has no SIMD path (configure with libsleef-dev)");
+  }
+  return control;
+}
+
+// ---- numbers as text ----
 
 std::string FormatDouble(double v) {
   char buf[32];
@@ -153,16 +181,59 @@ char* AppendDouble(char* out, double v) {
   return std::to_chars(out, out + 32, v).ptr;
 }
 
-}  // namespace qscope::cli
+// ---- progress ----
 
-#include <unistd.h>
+void PrintProgressLine(const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); }
 
-#include <chrono>
-#include <condition_variable>
-#include <mutex>
-#include <thread>
+namespace {
 
-namespace qscope::cli {
+// Prints "label: done/total (pct) elapsed, left" about twice a second on its own thread until
+// stopped (at the latest when destroyed, so an exception never leaves the thread running).
+class ProgressReporter {
+ public:
+  ProgressReporter(const std::string& label, int64_t total, const std::atomic<int64_t>& done)
+      : label_(label), total_(total), done_(done), thread_([this] { Loop(); }) {}
+  ~ProgressReporter() { Stop(); }
+
+  void Stop() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      finished_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+
+  void Print(bool final_line) const {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const int64_t d = done_.load();
+    const double frac = static_cast<double>(d) / total_;
+    const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0;
+    std::fprintf(stderr, "\r%s: %lld/%lld (%.0f%%) %.1fs elapsed, %.1fs left%s", label_.c_str(),
+                 static_cast<long long>(d), static_cast<long long>(total_), 100 * frac, elapsed,
+                 eta, final_line ? "\n" : "   ");
+    std::fflush(stderr);
+  }
+
+ private:
+  void Loop() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!wake_.wait_for(lock, std::chrono::milliseconds(500), [&] { return finished_; }))
+      Print(false);
+  }
+
+  const std::string label_;
+  const int64_t total_;
+  const std::atomic<int64_t>& done_;
+  const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool finished_ = false;
+  std::thread thread_;  // last: starts once everything above is initialised
+};
+
+}  // namespace
 
 void RunWithProgress(const std::string& label, int64_t total, std::atomic<int64_t>& done,
                      const std::function<void()>& work) {
@@ -172,45 +243,16 @@ void RunWithProgress(const std::string& label, int64_t total, std::atomic<int64_
     work();
     return;
   }
-  const auto start = std::chrono::steady_clock::now();
-  std::mutex m;
-  std::condition_variable cv;
-  bool finished = false;
-  auto print = [&](bool final_line) {
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const int64_t d = done.load();
-    const double frac = static_cast<double>(d) / total;
-    const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0;
-    std::fprintf(stderr, "\r%s: %lld/%lld (%.0f%%) %.1fs elapsed, %.1fs left%s", label.c_str(),
-                 static_cast<long long>(d), static_cast<long long>(total), 100 * frac, elapsed, eta,
-                 final_line ? "\n" : "   ");
-    std::fflush(stderr);
-  };
-  std::thread reporter([&] {
-    std::unique_lock<std::mutex> lock(m);
-    while (!cv.wait_for(lock, std::chrono::milliseconds(500), [&] { return finished; }))
-      print(false);
-  });
+  ProgressReporter reporter(label, total, done);
   try {
     work();
   } catch (...) {
-    {
-      std::lock_guard<std::mutex> lock(m);
-      finished = true;
-    }
-    cv.notify_all();
-    reporter.join();
-    std::fprintf(stderr, "\n");
+    reporter.Stop();
+    std::fprintf(stderr, "\n");  // end the progress line before the error is reported
     throw;
   }
-  {
-    std::lock_guard<std::mutex> lock(m);
-    finished = true;
-  }
-  cv.notify_all();
-  reporter.join();
-  print(true);
+  reporter.Stop();
+  reporter.Print(true);
 }
 
 }  // namespace qscope::cli

@@ -29,7 +29,8 @@ inline void StepWithTrig(double& x, double& x_dot, double& theta, double& theta_
 }
 
 // sin and cos of theta in one libm call. glibc's sincos shares its code paths with sin and
-// cos and returns the same bits (tested), at about two thirds of their combined cost.
+// cos and returns the same bits (tests/core/test_cartpole.cpp), at about two thirds of their
+// combined cost.
 inline void SinCos(double theta, double* sintheta, double* costheta) {
   ::sincos(theta, sintheta, costheta);
 }
@@ -65,9 +66,12 @@ inline void StepBatch(int n, double* x, double* x_dot, double* theta, double* th
   StepBatchWithTrig(n, x, x_dot, theta, theta_dot, action, sin_buf, cos_buf);
 }
 
-// For n arrived-in states: adds r and discount * r to the returns, marks terminal states
-// (1) in `terminal`, and returns how many there are. Vectorised like StepBatchWithTrig.
-int AccumulateRewards(int n, const double* __restrict x, const double* __restrict theta,
+// For n arrived-in states: adds r and discount * r to the returns, marks the states that end
+// a rollout (1) in `terminal`, and returns how many there are. A state ends it when it is
+// terminal (IsTerminal) or not finite (x + x_dot + theta + theta_dot is NaN or infinite: a
+// learned model can diverge). Vectorised like StepBatchWithTrig.
+int AccumulateRewards(int n, const double* __restrict x, const double* __restrict x_dot,
+                      const double* __restrict theta, const double* __restrict theta_dot,
                       double discount, double* __restrict discounted,
                       double* __restrict undiscounted, uint8_t* __restrict terminal);
 

@@ -8,15 +8,20 @@
 
 namespace qscope {
 
+CartPoleState DrawResetState(Rng& rng) {
+  CartPoleState s;
+  s.x = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
+  s.x_dot = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
+  s.theta = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
+  s.theta_dot = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
+  return s;
+}
+
 std::vector<CartPoleState> SampleResetStates(int n, uint64_t seed) {
   std::vector<CartPoleState> states(n);
   for (int i = 0; i < n; ++i) {
     Rng rng(DeriveSeed(seed, {0, static_cast<uint64_t>(i)}));
-    CartPoleState& s = states[i];
-    s.x = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
-    s.x_dot = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
-    s.theta = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
-    s.theta_dot = rng.Uniform(-kResetHalfWidth, kResetHalfWidth);
+    states[i] = DrawResetState(rng);
   }
   return states;
 }
@@ -28,14 +33,8 @@ EvaluationSummary EvaluatePolicy(const Policy& policy, const EvaluationOptions& 
   const auto starts = SampleResetStates(options.num_episodes, options.seed);
   std::vector<RolloutLane> lanes(starts.size());
   for (size_t i = 0; i < starts.size(); ++i) lanes[i] = {starts[i], -1};
-  RolloutOptions ro;
-  ro.horizon = options.max_steps;
-  ro.gamma = 1.0;
-  ro.seed = DeriveSeed(options.seed, {1});
-  ro.num_threads = options.num_threads;
-  ro.trig = options.trig;
-  ro.cancel = options.cancel;
-  ro.lanes_done = options.lanes_done;
+  const RolloutOptions ro{{options, /*horizon=*/options.max_steps, /*gamma=*/1.0},
+                          DeriveSeed(options.seed, {1})};
   std::vector<RolloutOutcome> local;
   std::vector<RolloutOutcome>& out = episodes ? *episodes : local;
   RunRollouts(policy, lanes, ro, &out);

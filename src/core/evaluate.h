@@ -2,25 +2,22 @@
 // up to 5,000 steps each (no 500-step limit), undiscounted sum of the paper's reward.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
 #include <vector>
 
 #include "core/cartpole.h"
 #include "core/policy.h"
+#include "core/rng.h"
 #include "core/rollout.h"
-#include "core/trig.h"
 
 namespace qscope {
 
-struct EvaluationOptions {
-  int num_episodes = 1000;           // start states drawn from the reset distribution
-  int max_steps = 5000;              // episode length cap; reaching it counts as balanced
-  uint64_t seed = 0;                 // start state i comes from stream DeriveSeed(seed, {0, i})
-  int num_threads = 0;               // 0 = all hardware threads
-  TrigMode trig = TrigMode::kExact;  // see RolloutOptions::trig
-  const std::atomic<bool>* cancel = nullptr;
-  std::atomic<int64_t>* lanes_done = nullptr;
+// Threads, trig, cancel and progress come from RolloutControl (rollout.h); the horizon is
+// max_steps and returns are undiscounted.
+struct EvaluationOptions : RolloutControl {
+  int num_episodes = 1000;  // start states drawn from the reset distribution
+  int max_steps = 5000;     // episode length cap; reaching it counts as balanced
+  uint64_t seed = 0;        // start state i comes from stream DeriveSeed(seed, {0, i})
 };
 
 struct EvaluationSummary {
@@ -34,6 +31,10 @@ struct EvaluationSummary {
   double fraction_full = 0;  // share of episodes that reach max_steps without terminating
   bool successful = false;   // every episode reaches max_steps
 };
+
+// One state of CartPole's reset distribution U[-0.05, 0.05]^4: x, x_dot, theta, theta_dot drawn
+// from `rng` in that order (Gymnasium's reset; the data set's episodes start so as well).
+CartPoleState DrawResetState(Rng& rng);
 
 // `n` start states from U[-0.05, 0.05]^4, state i from its own stream (see EvaluationOptions).
 std::vector<CartPoleState> SampleResetStates(int n, uint64_t seed);
