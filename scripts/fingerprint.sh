@@ -4,15 +4,25 @@
 #   scripts/fingerprint.sh build/qscope /tmp/fp_before
 #   scripts/fingerprint.sh build/qscope /tmp/fp_after
 #   diff /tmp/fp_before/SHA256SUMS /tmp/fp_after/SHA256SUMS    # empty = same numbers, same pixels
-# Images are compared byte for byte: the same machine gives the same llvmpipe pixels.
+# Images are compared byte for byte: the same machine gives the same llvmpipe pixels. The explorer
+# shows the default run's path, so compare checkouts at different paths with one fixed path:
+#   QSCOPE_DEFAULT_RUN=/work/main/assets/default_run scripts/fingerprint.sh ...
 # Usage: scripts/fingerprint.sh QSCOPE_BINARY OUT [--quick-profile]
+#        scripts/fingerprint.sh --rehash OUT     (only rewrite OUT/SHA256SUMS)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-qscope=$(realpath "$1")
-out=$2
-with_quick=${3:-}
-rm -rf "$out"
-mkdir -p "$out"
+rehash_only=0
+if [ "$1" = "--rehash" ]; then
+  rehash_only=1
+  out=$2
+else
+  qscope=$(realpath "$1")
+  out=$2
+  with_quick=${3:-}
+  rm -rf "$out"
+  mkdir -p "$out"
+fi
+if [ "$rehash_only" = 0 ]; then
 run() { echo "+ qscope $*" >>"$out/commands.log"; "$qscope" "$@" >>"$out/stdout.log" 2>>"$out/stderr.log"; }
 run_to() {  # run_to FILE ARGS...: stdout into FILE
   local file=$1
@@ -50,6 +60,8 @@ if [ "$with_quick" = "--quick-profile" ]; then
   run reproduce --profile quick --out "$out/quick"
 fi
 
+fi
+
 # logs carry timings and paths, JSON files a "seconds" field: hash everything else, JSON without it
 /usr/bin/python3 - "$out" <<'PY'
 import hashlib, json, os, sys
@@ -68,6 +80,8 @@ for d, _, files in os.walk(root):
         if f.endswith(".log") or f == "SHA256SUMS":
             continue
         data = open(path, "rb").read()
+        if f == "results.md":  # its last line says how long this invocation took
+            data = b"\n".join(l for l in data.split(b"\n") if not l.startswith(b"This invocation took"))
         if f.endswith(".json"):
             try:
                 data = json.dumps(strip(json.loads(data)), sort_keys=True).encode()
