@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
 
   DemoState state;
   ServeOptions options;
-  options.port = 0;
+  options.vnc_port = 0;
   options.web_port = -1;
   options.width = width;
   options.height = height;
@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
   while (!display.Ready()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
 
   testing::VncTestClient client(encodings);
-  if (!client.Connect(display.port())) {
+  if (!client.Connect(display.vnc_port())) {
     std::fprintf(stderr, "bench_serve: cannot connect\n");
     display.Stop();
     render.join();

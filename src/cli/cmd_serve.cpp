@@ -1,4 +1,5 @@
-// qscope serve: the explorer off-screen, served over VNC and to browsers through noVNC.
+// qscope serve: the explorer off-screen, served to browsers (noVNC over WebSocket, behind a
+// token, optionally TLS) and optionally to native VNC viewers.
 #include <pthread.h>
 #include <signal.h>
 
@@ -24,10 +25,15 @@ struct ServeArgs {
   std::string run;
   std::string size = "1600x1000";
   bool demo = false;
+  std::string removed_port;  // --port (before the web front took browsers over)
 };
 
 void RunServe(ServeArgs& a) {
   serve::ServeOptions& o = a.options;
+  if (!a.removed_port.empty()) {
+    throw UsageError("--port", a.removed_port,
+                     "no longer exists: browsers use --web-port, native VNC viewers --vnc-port");
+  }
   try {
     serve::ParseSize("--size", a.size, &o.width, &o.height);
   } catch (const serve::ServeOptionError& e) {
@@ -93,11 +99,20 @@ void RunServe(ServeArgs& a) {
     received = sig;
     display->Stop();
   });
-  std::printf("qscope serve: %s at %dx%d; VNC (and WebSocket) on %s%s\n", what.c_str(), o.width,
-              o.height, display->VncAddress().c_str(),
-              o.password_file.empty() && o.view_only_password_file.empty() ? ", no password"
-                                                                           : ", password required");
-  if (display->web_port() >= 0) std::printf("qscope serve: open %s\n", display->Url().c_str());
+  const bool password = !o.password_file.empty() || !o.view_only_password_file.empty();
+  std::printf("qscope serve: %s at %dx%d\n", what.c_str(), o.width, o.height);
+  if (display->web_port() >= 0) {
+    std::printf("qscope serve: open %s\n", display->Url().c_str());
+    std::printf("qscope serve: %s%s\n",
+                display->token().empty()
+                    ? "no token: anyone who can reach the port can control the session"
+                    : "the URL holds the session's token: whoever has it can control the session",
+                password ? "; VNC password required" : "");
+  }
+  if (display->vnc_port() >= 0) {
+    std::printf("qscope serve: VNC viewers connect to %s (%s)\n", display->VncAddress().c_str(),
+                password ? "password required" : "no password");
+  }
   std::printf("qscope serve: Ctrl-C stops\n");
   std::fflush(stdout);
   try {
@@ -111,36 +126,54 @@ void RunServe(ServeArgs& a) {
   waiter.join();
   const serve::RemoteDisplayStats s = display->stats();
   display.reset();
-  std::printf("qscope serve: stopped%s after %ld frames, %ld connections\n",
+  std::printf("qscope serve: stopped%s after %ld frames, %ld viewers, %ld requests\n",
               received == SIGINT    ? " (SIGINT)"
               : received == SIGTERM ? " (SIGTERM)"
                                     : "",
-              s.frames_rendered, s.clients_accepted);
+              s.frames_rendered, s.clients_accepted, s.http_requests);
   std::fflush(stdout);
 }
 
 const CommandRegistrar kRegistrar("serve", [](CLI::App& app) {
   auto args = std::make_shared<ServeArgs>();
-  CLI::App* cmd = app.add_subcommand("serve",
-                                     "Serve the explorer to VNC viewers and browsers (noVNC); "
-                                     "loopback only unless told otherwise");
+  CLI::App* cmd =
+      app.add_subcommand("serve",
+                         "Serve the explorer to browsers (noVNC, behind a token) and VNC viewers; "
+                         "loopback only unless told otherwise");
   serve::ServeOptions& o = args->options;
   cmd->add_option("--run", args->run, "Run directory to explore (default: the bundled run)");
   cmd->add_option("--listen", o.listen, "Address to listen on (numeric IPv4/IPv6 or localhost)")
       ->capture_default_str();
-  cmd->add_option("--port", o.port, "VNC port (RFB and WebSocket); 0 = any free port")
+  cmd->add_option("--web-port", o.web_port,
+                  "Port of the web page and browsers' sessions; 0 = any free, -1 = none")
       ->capture_default_str();
-  cmd->add_option("--web-port", o.web_port, "Port of the noVNC web client; 0 = any free, -1 = none")
-      ->capture_default_str();
+  cmd->add_option("--vnc-port", o.vnc_port,
+                  "Port for native VNC viewers (RFB); 0 = any free port; default: none");
+  cmd->add_option("--port", args->removed_port)->group("");  // removed; says what replaced it
+  cmd->add_option("--token-file", o.token_file,
+                  "File whose first line is the session token (default: a random one per start)");
+  cmd->add_flag("--no-token", o.no_token, "No token at all (only with --insecure)");
+  cmd->add_option("--allow-origin", o.allow_origins,
+                  "Another origin (scheme://host:port) whose pages may open the session")
+      ->expected(1)
+      ->take_all();
+  cmd->add_option("--allow-host", o.allow_hosts,
+                  "Another Host name (name or name:port) the web server answers to")
+      ->expected(1)
+      ->take_all();
+  cmd->add_option("--tls-cert", o.tls_cert, "PEM certificate: serve https and wss");
+  cmd->add_option("--tls-key", o.tls_key, "PEM private key of --tls-cert");
   cmd->add_option("--password-file", o.password_file,
-                  "File whose first line is the full-control password");
+                  "File whose first line is the full-control VNC password");
   cmd->add_option("--view-only-password-file", o.view_only_password_file,
-                  "File whose first line is the view-only password");
+                  "File whose first line is the view-only VNC password");
+  cmd->add_option("--max-viewers", o.max_viewers, "Viewers at once (web and VNC); more are refused")
+      ->capture_default_str();
   cmd->add_option("--size", args->size,
                   "Initial framebuffer size WxH (browsers resize it remotely)")
       ->capture_default_str();
   cmd->add_flag("--insecure", o.insecure,
-                "Allow a non-loopback --listen without any password (warns)");
+                "Allow unprotected set-ups: beyond loopback without TLS or password, --no-token");
   cmd->add_flag("--demo", args->demo,
                 "Serve the demo scene (button, slider) instead of the explorer");
   cmd->add_option("--max-fps", o.max_fps, "Frame rate cap while animating or computing")

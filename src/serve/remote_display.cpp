@@ -1,5 +1,6 @@
-// Sections: logging | client callbacks (client threads) | accept loop | construction |
-// render loop (render thread) | shutdown.
+// Sections: logging | the VNC screen | viewer admission (front threads) | client callbacks
+// (client threads) | housekeeping and publishing (render thread) | construction | render loop |
+// accessors.
 #include "serve/remote_display.h"
 
 #include <arpa/inet.h>
@@ -19,12 +20,17 @@
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
+#include <system_error>
 
 #include "render/frame_driver.h"
 #include "render/input_queue.h"
+#include "serve/event_log.h"
 #include "serve/keysym_text.h"
-#include "serve/static_http.h"
-#include "serve/tcp_listen.h"
+#include "serve/login_guard.h"
+#include "serve/unique_fd.h"
+#include "serve/viewer_gate.h"
+#include "serve/vnc_front.h"
+#include "serve/web_front.h"
 
 namespace qscope::serve {
 namespace {
@@ -66,24 +72,62 @@ const char kArrowShape[] =
     "      x..x  "
     "       xx   ";
 
-}  // namespace
-
-struct RemoteDisplay::Impl {
-  ServeOptions options;
-  ServeApp app;
-  ServePasswords passwords;
-  std::vector<char*> password_list;  // null-terminated, for rfbCheckPasswordByList
-  std::string desktop_name = "qscope";
-  std::string host_for_url;
-
+// LibVNCServer's screen and what hangs on it (cursor, password list), and the count of its
+// clients and of viewers still in rfbNewClient. The destructor closes every client, waits
+// (bounded) for their threads and frees the screen; a client thread that does not finish still
+// points into the screen, so then the screen is leaked rather than freed under it.
+struct VncScreen {
   rfbScreenInfoPtr screen = nullptr;
   rfbCursorPtr cursor = nullptr;
-  int listen_fd = -1;
-  int wake_pipe[2] = {-1, -1};
-  std::thread accept_thread;
-  std::unique_ptr<StaticHttpServer> http;
+  std::vector<char*> password_list;  // null-terminated, for rfbCheckPasswordByList
+  std::mutex mutex;
+  std::condition_variable cv;
+  int clients = 0;     // LibVNCServer clients alive (newClientHook .. clientGoneHook)
+  int handshakes = 0;  // threads inside rfbNewClient
 
-  // framebuffer as served; the render thread writes it, client output threads read it
+  VncScreen() = default;
+  VncScreen(const VncScreen&) = delete;
+  VncScreen& operator=(const VncScreen&) = delete;
+
+  // Closes every client and waits up to `timeout` for them and for running handshakes.
+  bool CloseAllAndWait(std::chrono::milliseconds timeout) {
+    if (!screen) return true;
+    rfbClientIteratorPtr it = rfbGetClientIterator(screen);
+    while (rfbClientPtr cl = rfbClientIteratorNext(it)) rfbCloseClient(cl);
+    rfbReleaseClientIterator(it);
+    std::unique_lock<std::mutex> lock(mutex);
+    return cv.wait_for(lock, timeout, [&] { return clients == 0 && handshakes == 0; });
+  }
+
+  ~VncScreen() {
+    if (!screen) return;
+    if (CloseAllAndWait(std::chrono::seconds(5))) {
+      screen->cursor = nullptr;
+      rfbScreenCleanup(screen);
+      if (cursor) rfbFreeCursor(cursor);
+      for (char* p : password_list) free(p);
+    }
+  }
+};
+
+// The peer of the viewer whose rfbNewClient runs on this thread (newClientHook runs inside it).
+thread_local const std::string* t_admitting_peer = nullptr;
+
+}  // namespace
+
+struct RemoteDisplay::Impl : ViewerGate {
+  ServeOptions options;
+  ServeApp app;
+  ServeSecrets secrets;
+  std::string desktop_name = "qscope";
+  std::string host_for_url;
+  EventLog log;
+  std::unique_ptr<LoginGuard> login_guard;  // made from options.limits
+  FrontStats front_stats;
+  std::unique_ptr<TlsCredentials> tls;
+
+  // framebuffer as served; the render thread writes it, client output threads read it (declared
+  // before the screen: it must outlive every client thread)
   std::vector<uint8_t> fb, retired_fb;
   int fb_width = 0, fb_height = 0;
   mutable std::mutex fb_mutex;  // guards fb contents for Snapshot() against the render thread
@@ -98,14 +142,22 @@ struct RemoteDisplay::Impl {
   int resize_w = 0, resize_h = 0;  // pending remote resize (0 = none)
 
   std::atomic<long> frames_rendered{0}, updates_marked{0}, clients_accepted{0}, input_events{0},
-      input_dropped{0}, resizes{0}, render_us{0}, capture_us{0};
-  std::atomic<int> clients_connected{0};
-  std::mutex clients_mutex;
-  std::condition_variable clients_cv;
-  static constexpr int kMaxHandshakes = 16;  // connections being set up at once; more are closed
-  std::mutex handshake_mutex;
-  std::condition_variable handshake_cv;
-  int handshakes = 0;
+      input_dropped{0}, resizes{0}, render_us{0}, capture_us{0}, login_failures{0},
+      login_backoff_refusals{0}, handshake_timeouts{0};
+  mutable std::mutex viewers_mutex;
+  int viewers = 0;  // places taken (relays running)
+
+  // declared after everything the callbacks and relays use: destroyed first
+  VncScreen vnc;
+  std::unique_ptr<WebFront> web;
+  std::unique_ptr<VncFront> native;
+
+  ~Impl() override {
+    // the fronts first (their relays end, LibVNCServer's clients see their sockets close), then
+    // the screen (VncScreen's destructor)
+    web.reset();
+    native.reset();
+  }
 
   void Wake() {
     {
@@ -122,8 +174,88 @@ struct RemoteDisplay::Impl {
     ++input_events;
   }
 
+  // ---- viewer admission (front threads) ---------------------------------------------------
+  bool Full() const override {
+    std::lock_guard<std::mutex> lock(viewers_mutex);
+    return viewers >= options.max_viewers;
+  }
+
+  Admission Admit(const std::string& peer, const char* via) override {
+    Admission a;
+    if (stop) {
+      a.refusal = "the server is stopping";
+      return a;
+    }
+    const auto wait = login_guard->Wait(peer, LoginGuard::Clock::now());
+    if (wait.count() > 0) {
+      a.refusal = "too many failed logins from " + peer + "; try again in " + FormatWait(wait);
+      log.Note("backoff-refused " + peer, "refused a viewer from " + peer +
+                                              " during its login back-off (" + FormatWait(wait) +
+                                              " left)");
+      return a;
+    }
+    {
+      std::lock_guard<std::mutex> lock(viewers_mutex);
+      if (viewers >= options.max_viewers) {
+        a.refusal = "all " + std::to_string(options.max_viewers) +
+                    " viewer places are taken; try again later";
+        log.Note("viewers-full", "refused a viewer from " + peer + ": all " +
+                                     std::to_string(options.max_viewers) +
+                                     " places are taken (--max-viewers)");
+        return a;
+      }
+      ++viewers;
+    }
+    a.place = std::shared_ptr<void>(nullptr, [this](void*) {
+      std::lock_guard<std::mutex> lock(viewers_mutex);
+      --viewers;
+    });
+    auto [ours, theirs] = MakeSocketPair();
+    // LibVNCServer keeps its sockets in fd_sets: a descriptor past FD_SETSIZE would overflow them
+    if (theirs.get() >= FD_SETSIZE) {
+      a.place.reset();
+      a.refusal = "the server has too many open files";
+      log.Note("fd-setsize", "refused a viewer: descriptors beyond FD_SETSIZE");
+      return a;
+    }
+    {
+      std::lock_guard<std::mutex> lock(vnc.mutex);
+      ++vnc.handshakes;
+    }
+    const int fd = theirs.Release();
+    const std::string peer_copy = peer;
+    try {
+      std::thread([this, fd, peer_copy] {
+        // rfbNewClient waits ~100 ms for a WebSocket or TLS hello (none comes: the relay holds
+        // the viewer's bytes until the protocol version has been sent), then sends it
+        t_admitting_peer = &peer_copy;
+        rfbClientPtr cl = rfbNewClient(vnc.screen, fd);
+        t_admitting_peer = nullptr;
+        if (cl && !cl->onHold) {
+          if (auto* st = static_cast<ClientState*>(cl->clientData)) st->thread_started = true;
+          rfbStartOnHoldClient(cl);
+        }
+        std::lock_guard<std::mutex> lock(vnc.mutex);
+        --vnc.handshakes;
+        vnc.cv.notify_all();
+      }).detach();
+    } catch (const std::system_error&) {
+      close(fd);
+      std::lock_guard<std::mutex> lock(vnc.mutex);
+      --vnc.handshakes;
+      a.place.reset();
+      a.refusal = "the server cannot start another thread";
+      return a;
+    }
+    (void)via;
+    a.vnc = std::move(ours);
+    return a;
+  }
+
   // ---- client callbacks: run on LibVNCServer's client threads -----------------------------
   struct ClientState {
+    std::string peer;  // the viewer's address (as the front saw it)
+    Clock::time_point connected_at;
     int buttons = 0;     // last RFB button mask
     int x = -1, y = -1;  // last pointer position pushed
     bool ctrl = false, alt = false, super = false;
@@ -134,12 +266,20 @@ struct RemoteDisplay::Impl {
 
   static enum rfbNewClientAction OnNewClient(rfbClientPtr cl) {
     Impl* self = Of(cl);
-    cl->clientData = new ClientState;
+    auto* st = new ClientState;
+    st->peer = t_admitting_peer ? *t_admitting_peer : "?";
+    st->connected_at = Clock::now();
+    cl->clientData = st;
     cl->clientGoneHook = OnClientGone;
     ++self->clients_accepted;
-    const int now = ++self->clients_connected;
-    VncLog("client %s connected (%d now)\n", cl->host ? cl->host : "?", now);
-    if (now > self->options.max_clients || self->stop) return RFB_CLIENT_REFUSE;
+    int now;
+    {
+      std::lock_guard<std::mutex> lock(self->vnc.mutex);
+      now = ++self->vnc.clients;
+    }
+    VncLog("client %s connected (%d now)\n", st->peer.c_str(), now);
+    // the fronts count places; this only backs them up
+    if (now > self->options.max_viewers + 4 || self->stop) return RFB_CLIENT_REFUSE;
     return RFB_CLIENT_ACCEPT;
   }
 
@@ -162,10 +302,33 @@ struct RemoteDisplay::Impl {
       self->Wake();
     }
     {
-      std::lock_guard<std::mutex> lock(self->clients_mutex);
-      --self->clients_connected;
+      std::lock_guard<std::mutex> lock(self->vnc.mutex);
+      --self->vnc.clients;
     }
-    self->clients_cv.notify_all();
+    self->vnc.cv.notify_all();
+  }
+
+  // The VNC password check behind the login back-off: an attempt during a back-off is refused
+  // unchecked; a wrong password doubles the wait (per address); a good one clears it.
+  static rfbBool OnCheckPassword(rfbClientPtr cl, const char* response, int len) {
+    Impl* self = Of(cl);
+    auto* st = static_cast<ClientState*>(cl->clientData);
+    const std::string peer = st ? st->peer : "?";
+    const auto now = LoginGuard::Clock::now();
+    if (self->login_guard->Wait(peer, now).count() > 0) {
+      ++self->login_backoff_refusals;
+      self->log.Note("backoff-check " + peer,
+                     "refused a VNC login from " + peer + " unchecked: it is in its back-off");
+      return FALSE;
+    }
+    const rfbBool ok = rfbCheckPasswordByList(cl, response, len);
+    if (ok) {
+      self->login_guard->Succeeded(peer);
+    } else {
+      ++self->login_failures;
+      self->login_guard->Failed(peer, now);
+    }
+    return ok;
   }
 
   static void OnPointer(int mask, int x, int y, rfbClientPtr cl) {
@@ -249,60 +412,28 @@ struct RemoteDisplay::Impl {
     return rfbExtDesktopSize_Success;
   }
 
-  // ---- accept loop: our own socket, so we choose the address family and learn the port -----
-  void AcceptLoop() {
-    while (!stop) {
-      pollfd fds[2] = {{listen_fd, POLLIN, 0}, {wake_pipe[0], POLLIN, 0}};
-      if (poll(fds, 2, -1) < 0) {
-        if (errno == EINTR) continue;
-        break;
-      }
-      if (stop || (fds[1].revents & POLLIN)) break;
-      if (!(fds[0].revents & POLLIN)) continue;
-      const int fd = accept4(listen_fd, nullptr, nullptr, SOCK_CLOEXEC);
-      if (fd < 0) continue;
-      const int one = 1;
-      setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
-      // rfbNewClient reads the first bytes (WebSocket handshake or nothing, with a timeout), so
-      // it runs on its own short-lived thread: a slow or silent client never blocks accepting.
-      // rfbStartOnHoldClient then starts the client's input/output threads.
-      {
-        std::lock_guard<std::mutex> lock(handshake_mutex);
-        if (handshakes >= kMaxHandshakes) {
-          close(fd);
-          continue;
-        }
-        ++handshakes;
-      }
-      std::thread([this, fd] {
-        rfbClientPtr cl = rfbNewClient(screen, fd);
-        if (cl && !cl->onHold) {
-          if (auto* st = static_cast<ClientState*>(cl->clientData)) st->thread_started = true;
-          rfbStartOnHoldClient(cl);
-        }
-        std::lock_guard<std::mutex> lock(handshake_mutex);
-        --handshakes;
-        handshake_cv.notify_all();
-      }).detach();
-    }
-    // handshakes still running use the screen: wait for them (each is bounded by its timeout)
-    std::unique_lock<std::mutex> lock(handshake_mutex);
-    handshake_cv.wait(lock, [&] { return handshakes == 0; });
-  }
-
-  void Bind(const std::string& address, int port) {
-    listen_fd = ListenTcp(address, port, 32, "", "cannot listen for VNC");
-  }
-
+  // ---- housekeeping (render thread, at least every 100 ms) --------------------------------
   // LibVNCServer gives the pointer to whichever client holds a button, before it checks
   // viewOnly: a view-only viewer holding a button down would lock everybody else's pointer out.
-  // Called from the render loop (at least every 100 ms); the iterator keeps each client alive.
-  void ReleaseViewOnlyPointerGrab() {
-    rfbClientIteratorPtr it = rfbGetClientIterator(screen);
+  // And a viewer that never finishes the RFB handshake (password) would hold its place for
+  // ever: it is closed after rfb_handshake_timeout_ms. The iterator keeps each client alive.
+  void Sweep() {
+    const auto now = Clock::now();
+    const auto handshake_limit = std::chrono::milliseconds(options.limits.rfb_handshake_timeout_ms);
+    rfbClientIteratorPtr it = rfbGetClientIterator(vnc.screen);
     while (rfbClientPtr cl = rfbClientIteratorNext(it)) {
-      if (cl == screen->pointerClient && cl->viewOnly) {
-        screen->pointerClient = nullptr;
+      if (cl == vnc.screen->pointerClient && cl->viewOnly) {
+        vnc.screen->pointerClient = nullptr;
         ++input_dropped;
+      }
+      auto* st = static_cast<ClientState*>(cl->clientData);
+      if (st && cl->state != rfbClientRec::RFB_NORMAL && cl->sock != RFB_INVALID_SOCKET &&
+          now - st->connected_at > handshake_limit) {
+        ++handshake_timeouts;
+        log.Note("handshake-timeout", "closed a viewer from " + st->peer +
+                                          " that did not finish the VNC handshake in time");
+        st->connected_at = now + std::chrono::hours(24);  // once
+        rfbCloseClient(cl);
       }
     }
     rfbReleaseClientIterator(it);
@@ -323,7 +454,7 @@ struct RemoteDisplay::Impl {
         std::memcpy(&fb[y * row + r.x0 * 4], image.At(r.x0, y), bytes);
       }
     }
-    rfbMarkRectAsModified(screen, r.x0, r.y0, r.x1, r.y1);
+    rfbMarkRectAsModified(vnc.screen, r.x0, r.y0, r.x1, r.y1);
     ++updates_marked;
   }
 
@@ -338,12 +469,20 @@ struct RemoteDisplay::Impl {
       fb.swap(next);
       fb_width = image.width;
       fb_height = image.height;
-      rfbNewFramebuffer(screen, reinterpret_cast<char*>(fb.data()), fb_width, fb_height, 8, 3, 4);
+      rfbNewFramebuffer(vnc.screen, reinterpret_cast<char*>(fb.data()), fb_width, fb_height, 8, 3,
+                        4);
     }
     ++resizes;
     ++updates_marked;
   }
+
+  void StopFronts() {
+    if (web) web->Shutdown();
+    if (native) native->Shutdown();
+  }
 };
+
+// ---- construction -------------------------------------------------------------------------
 
 RemoteDisplay::RemoteDisplay(const ServeOptions& options, ServeApp app)
     : impl_(std::make_unique<Impl>()) {
@@ -351,33 +490,37 @@ RemoteDisplay::RemoteDisplay(const ServeOptions& options, ServeApp app)
   if (!app.draw) throw std::invalid_argument("RemoteDisplay: ServeApp::draw is empty");
   d.options = options;
   d.app = std::move(app);
-  d.passwords = ValidateServeOptions(options, &warnings_);
+  d.secrets = ValidateServeOptions(options, &warnings_);
+  const ServeLimits& limits = options.limits;
+  d.login_guard =
+      std::make_unique<LoginGuard>(std::chrono::milliseconds(limits.login_backoff_ms),
+                                   std::chrono::milliseconds(limits.login_backoff_max_ms), &d.log);
   g_vnc_verbose = options.verbose;
   rfbLog = VncLog;
   rfbErr = VncLog;
   rfbMaxClientWait = 5000;  // ms a half-sent message may stall its client thread (default 20 s)
+  if (!options.tls_cert.empty())
+    d.tls = std::make_unique<TlsCredentials>(options.tls_cert, options.tls_key);
 
-  d.Bind(options.listen, options.port);
-  sockaddr_storage bound{};
-  socklen_t len = sizeof bound;
-  getsockname(d.listen_fd, reinterpret_cast<sockaddr*>(&bound), &len);
-  port_ = bound.ss_family == AF_INET6 ? ntohs(reinterpret_cast<sockaddr_in6*>(&bound)->sin6_port)
-                                      : ntohs(reinterpret_cast<sockaddr_in*>(&bound)->sin_port);
-  if (pipe2(d.wake_pipe, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed");
+  std::string host = options.listen == "localhost" ? "127.0.0.1" : options.listen;
+  char hostname[256] = {};
+  gethostname(hostname, sizeof hostname - 1);
+  if (host == "0.0.0.0" || host == "::") host = hostname;
+  d.host_for_url = host.find(':') != std::string::npos ? "[" + host + "]" : host;
 
   // the framebuffer starts grey at the requested size; Run() replaces it with the first frame
   d.fb_width = options.width;
   d.fb_height = options.height;
   d.fb.assign(static_cast<size_t>(d.fb_width) * d.fb_height * 4, 128);
   int argc = 0;
-  d.screen = rfbGetScreen(&argc, nullptr, d.fb_width, d.fb_height, 8, 3, 4);
-  if (!d.screen) throw std::runtime_error("rfbGetScreen failed");
-  rfbScreenInfoPtr s = d.screen;
+  d.vnc.screen = rfbGetScreen(&argc, nullptr, d.fb_width, d.fb_height, 8, 3, 4);
+  if (!d.vnc.screen) throw std::runtime_error("rfbGetScreen failed");
+  rfbScreenInfoPtr s = d.vnc.screen;
   s->screenData = &d;
   s->frameBuffer = reinterpret_cast<char*>(d.fb.data());
   s->desktopName = d.desktop_name.c_str();
   s->alwaysShared = TRUE;  // one shared session: a new viewer never kicks the others
-  s->port = 0;             // we listen ourselves (see AcceptLoop)
+  s->port = 0;             // LibVNCServer listens nowhere: viewers come through our fronts
   s->ipv6port = 0;
   s->autoPort = FALSE;
   s->httpPort = 0;
@@ -398,78 +541,59 @@ RemoteDisplay::RemoteDisplay(const ServeOptions& options, ServeApp app)
     std::string shape(kArrowShape), mask(kArrowShape);
     for (char& c : shape) c = c == 'x' ? 'x' : ' ';
     for (char& c : mask) c = c == ' ' ? ' ' : 'x';
-    d.cursor = rfbMakeXCursor(12, 19, shape.data(), mask.data());
-    if (d.cursor) {
-      d.cursor->xhot = d.cursor->yhot = 0;
-      d.cursor->foreRed = d.cursor->foreGreen = d.cursor->foreBlue = 0;
-      d.cursor->backRed = d.cursor->backGreen = d.cursor->backBlue = 0xffff;
-      rfbSetCursor(s, d.cursor);
+    d.vnc.cursor = rfbMakeXCursor(12, 19, shape.data(), mask.data());
+    if (d.vnc.cursor) {
+      d.vnc.cursor->xhot = d.vnc.cursor->yhot = 0;
+      d.vnc.cursor->foreRed = d.vnc.cursor->foreGreen = d.vnc.cursor->foreBlue = 0;
+      d.vnc.cursor->backRed = d.vnc.cursor->backGreen = d.vnc.cursor->backBlue = 0xffff;
+      rfbSetCursor(s, d.vnc.cursor);
     }
   }
-  if (!d.passwords.full.empty() || !d.passwords.view_only.empty()) {
-    if (!d.passwords.full.empty()) d.password_list.push_back(strdup(d.passwords.full.c_str()));
-    s->authPasswdFirstViewOnly = static_cast<int>(d.password_list.size());
-    if (!d.passwords.view_only.empty())
-      d.password_list.push_back(strdup(d.passwords.view_only.c_str()));
-    d.password_list.push_back(nullptr);
-    s->authPasswdData = d.password_list.data();
-    s->passwordCheck = rfbCheckPasswordByList;
+  if (!d.secrets.full.empty() || !d.secrets.view_only.empty()) {
+    auto& list = d.vnc.password_list;
+    list.reserve(3);
+    if (!d.secrets.full.empty()) list.push_back(strdup(d.secrets.full.c_str()));
+    s->authPasswdFirstViewOnly = static_cast<int>(list.size());
+    if (!d.secrets.view_only.empty()) list.push_back(strdup(d.secrets.view_only.c_str()));
+    list.push_back(nullptr);
+    s->authPasswdData = list.data();
+    s->passwordCheck = Impl::OnCheckPassword;
   }
   rfbInitServer(s);  // no listening sockets (port 0, no httpDir); sets up SIGPIPE handling
 
-  std::string host = options.listen == "localhost" ? "127.0.0.1" : options.listen;
-  if (host == "0.0.0.0" || host == "::") {
-    char name[256] = {};
-    gethostname(name, sizeof name - 1);
-    host = name;
+  // the fronts: the native port first, so that a web port taken shows that nothing leaks
+  if (options.vnc_port >= 0) {
+    d.native = std::make_unique<VncFront>(options.listen, options.vnc_port, limits, d, d.log,
+                                          d.front_stats);
   }
-  d.host_for_url = host.find(':') != std::string::npos ? "[" + host + "]" : host;
   if (options.web_port >= 0) {
-    const std::string root =
-        options.web_root.empty() ? std::string(QSCOPE_NOVNC_DIR) : options.web_root;
-    if (access((root + "/vnc.html").c_str(), R_OK) != 0) {
-      throw std::runtime_error("noVNC not found: " + root + "/vnc.html (apt install novnc)");
+    WebFrontConfig config;
+    config.root = options.web_root.empty() ? std::string(QSCOPE_NOVNC_DIR) : options.web_root;
+    if (access((config.root + "/vnc.html").c_str(), R_OK) != 0) {
+      throw std::runtime_error("noVNC not found: " + config.root + "/vnc.html (apt install novnc)");
     }
-    d.http = std::make_unique<StaticHttpServer>(root, options.listen, options.web_port);
-    d.http->set_redirect_root(Url());
+    config.policy.token = d.secrets.token;
+    config.policy.listen = options.listen == "localhost" ? "127.0.0.1" : options.listen;
+    config.policy.hostname = hostname;
+    config.policy.allowed_hosts = options.allow_hosts;
+    config.policy.allowed_origins = options.allow_origins;
+    config.policy.max_viewers = options.max_viewers;
+    config.limits = limits;
+    config.tls = d.tls.get();
+    d.web = std::make_unique<WebFront>(std::move(config), options.listen, options.web_port, d,
+                                       d.log, d.front_stats);
   }
 }
 
-RemoteDisplay::~RemoteDisplay() {
-  Impl& d = *impl_;
-  Stop();
-  if (d.accept_thread.joinable()) d.accept_thread.join();
-  d.http.reset();
-  if (d.screen) {
-    rfbClientIteratorPtr it = rfbGetClientIterator(d.screen);
-    while (rfbClientPtr cl = rfbClientIteratorNext(it)) rfbCloseClient(cl);
-    rfbReleaseClientIterator(it);
-    bool all_gone;
-    {
-      std::unique_lock<std::mutex> lock(d.clients_mutex);
-      all_gone = d.clients_cv.wait_for(lock, std::chrono::seconds(5),
-                                       [&] { return d.clients_connected.load() == 0; });
-    }
-    // a client thread that did not finish still points into the screen: leak rather than crash
-    if (all_gone) {
-      d.screen->cursor = nullptr;
-      rfbScreenCleanup(d.screen);
-      if (d.cursor) rfbFreeCursor(d.cursor);
-      for (char* p : d.password_list) free(p);
-    }
-  }
-  if (d.listen_fd >= 0) close(d.listen_fd);
-  for (int fd : d.wake_pipe) {
-    if (fd >= 0) close(fd);
-  }
-}
+RemoteDisplay::~RemoteDisplay() { Stop(); }
 
 void RemoteDisplay::Stop() {
   Impl& d = *impl_;
   d.stop = true;
-  if (d.wake_pipe[1] >= 0) (void)!write(d.wake_pipe[1], "x", 1);
   d.Wake();
 }
+
+// ---- render loop --------------------------------------------------------------------------
 
 void RemoteDisplay::Run() {
   Impl& d = *impl_;
@@ -493,12 +617,24 @@ void RemoteDisplay::Run() {
       if (shutdown) shutdown();
     }
   } shutdown_guard{d.app.shutdown};
+  // whatever happens, no viewer may call into the driver after it is gone: stop the fronts,
+  // close LibVNCServer's clients and wait for their threads before leaving
+  struct ViewerGuard {
+    Impl& d;
+    ~ViewerGuard() {
+      d.stop = true;
+      d.StopFronts();
+      d.driver = nullptr;
+      d.vnc.CloseAllAndWait(std::chrono::seconds(5));
+    }
+  } viewer_guard{d};
   const auto draw = d.app.draw;
   driver.Settle(draw, 3);
   d.Publish(driver.image(), render::PixelRect{0, 0, driver.width(), driver.height()});
   d.driver = &driver;
   ready_ = true;
-  d.accept_thread = std::thread([&d] { d.AcceptLoop(); });
+  if (d.native) d.native->Start();
+  if (d.web) d.web->Start();
 
   const auto min_interval = std::chrono::duration<double>(1.0 / std::max(1.0, d.options.max_fps));
   auto last_frame = Clock::now();
@@ -510,11 +646,11 @@ void RemoteDisplay::Run() {
       std::swap(rh, d.resize_h);
     }
     if (rw > 0) driver.input().Push(InputEvent::Resize(rw, rh));
-    if (!d.password_list.empty()) d.ReleaseViewOnlyPointerGrab();
+    d.Sweep();
     const bool busy = d.app.busy && d.app.busy();
     if (!driver.WantsFrame() && !busy) {
       // idle: sleep until a client callback wakes us (input, resize, stop); the timeout only
-      // re-checks the app's busy() now and then
+      // re-checks the app's busy() and the housekeeping now and then
       std::unique_lock<std::mutex> lock(d.wake_mutex);
       d.wake_cv.wait_for(lock, std::chrono::milliseconds(100),
                          [&] { return d.woken || d.stop.load(); });
@@ -544,32 +680,26 @@ void RemoteDisplay::Run() {
     d.render_us += duration_cast<microseconds>(rendered - last_frame).count();
     d.capture_us += duration_cast<microseconds>(Clock::now() - rendered).count();
   }
-  // stop taking input before the driver goes away
-  d.stop = true;
-  if (d.wake_pipe[1] >= 0) (void)!write(d.wake_pipe[1], "x", 1);
-  if (d.accept_thread.joinable()) d.accept_thread.join();
-  d.driver = nullptr;
-  // client threads may still be inside a callback that loaded the pointer: close them first
-  rfbClientIteratorPtr it = rfbGetClientIterator(d.screen);
-  while (rfbClientPtr cl = rfbClientIteratorNext(it)) rfbCloseClient(cl);
-  rfbReleaseClientIterator(it);
-  std::unique_lock<std::mutex> lock(d.clients_mutex);
-  d.clients_cv.wait_for(lock, std::chrono::seconds(5),
-                        [&] { return d.clients_connected.load() == 0; });
 }
 
-int RemoteDisplay::web_port() const { return impl_->http ? impl_->http->port() : -1; }
+// ---- accessors ----------------------------------------------------------------------------
+
+int RemoteDisplay::web_port() const { return impl_->web ? impl_->web->port() : -1; }
+int RemoteDisplay::vnc_port() const { return impl_->native ? impl_->native->port() : -1; }
+const std::string& RemoteDisplay::token() const { return impl_->secrets.token; }
 
 std::string RemoteDisplay::Url() const {
   const Impl& d = *impl_;
-  if (!d.http) return "";
-  return "http://" + d.host_for_url + ":" + std::to_string(d.http->port()) +
-         "/vnc.html?host=" + d.host_for_url + "&port=" + std::to_string(port_) +
-         "&autoconnect=1&resize=remote&reconnect=1";
+  if (!d.web) return "";
+  return std::string(d.tls ? "https" : "http") + "://" + d.host_for_url + ":" +
+         std::to_string(d.web->port()) + "/" +
+         (d.secrets.token.empty() ? "" : "?token=" + d.secrets.token);
 }
 
 std::string RemoteDisplay::VncAddress() const {
-  return impl_->host_for_url + ":" + std::to_string(port_);
+  const Impl& d = *impl_;
+  if (!d.native) return "";
+  return d.host_for_url + ":" + std::to_string(d.native->port());
 }
 
 RemoteDisplayStats RemoteDisplay::stats() const {
@@ -578,12 +708,37 @@ RemoteDisplayStats RemoteDisplay::stats() const {
   s.frames_rendered = d.frames_rendered;
   s.updates_marked = d.updates_marked;
   s.clients_accepted = d.clients_accepted;
-  s.clients_connected = d.clients_connected;
+  {
+    std::lock_guard<std::mutex> lock(impl_->vnc.mutex);
+    s.clients_connected = d.vnc.clients;
+  }
+  {
+    std::lock_guard<std::mutex> lock(d.viewers_mutex);
+    s.viewers = d.viewers;
+  }
   s.input_events = d.input_events;
   s.input_dropped_view_only = d.input_dropped;
   s.resizes = d.resizes;
   s.render_ms = d.render_us.load() / 1000.0;
   s.capture_ms = d.capture_us.load() / 1000.0;
+  const FrontStats& f = d.front_stats;
+  s.http_requests = f.http_requests;
+  s.refused_host = f.refused_host;
+  s.refused_token = f.refused_token;
+  s.refused_origin = f.refused_origin;
+  s.refused_full_page = f.refused_full_page;
+  s.bad_requests = f.bad_requests;
+  s.header_timeouts = f.header_timeouts;
+  s.tls_failures = f.tls_failures;
+  s.connections_dropped = d.web ? d.web->server().dropped_waiting() : 0;
+  s.viewers_refused = f.viewers_refused;
+  s.not_rfb = f.relay.not_rfb;
+  s.websocket_errors = f.relay.websocket_errors;
+  s.login_failures = d.login_failures;
+  s.login_backoff_refusals = d.login_backoff_refusals;
+  s.handshake_timeouts = d.handshake_timeouts;
+  s.bytes_to_viewers = f.relay.bytes_to_viewers;
+  s.bytes_from_viewers = f.relay.bytes_from_viewers;
   std::lock_guard<std::mutex> lock(d.fb_mutex);
   s.width = d.fb_width;
   s.height = d.fb_height;

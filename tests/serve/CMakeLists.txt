@@ -13,8 +13,8 @@ find_program(QSCOPE_NODE node)
 if(QSCOPE_NODE)
   add_test(NAME serve_browser_novnc
            COMMAND ${QSCOPE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.mjs
-                   --qscope $<TARGET_FILE:qscope> --screenshots ${PROJECT_SOURCE_DIR}/screenshots
-           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+                   --qscope $<TARGET_FILE:qscope> --screenshots ${CMAKE_CURRENT_BINARY_DIR}/screenshots
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(serve_browser_novnc PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 LABELS serve)
 else()
   message(STATUS "node not found: the serve browser test is not registered (apt install nodejs)")

@@ -20,7 +20,8 @@ const arg = (name, fallback) => {
 };
 const repo = resolve(new URL('../..', import.meta.url).pathname);
 const qscope = resolve(arg('--qscope', join(repo, 'build/qscope')));
-const shots = resolve(arg('--screenshots', join(repo, 'screenshots')));
+const shotsArg = arg('--screenshots', null);
+const shots = shotsArg ? resolve(shotsArg) : null;
 const chromiumPath = '/usr/bin/chromium';
 const viewport = { width: 1280, height: 800 };
 
@@ -42,7 +43,7 @@ if (!existsSync(qscope)) {
 }
 
 function startServer(extra) {
-  const child = spawn(qscope, ['serve', '--port', '0', '--web-port', '0', ...extra], {
+  const child = spawn(qscope, ['serve', '--web-port', '0', ...extra], {
     stdio: ['ignore', 'pipe', 'pipe'],
   });
   let output = '';
@@ -94,12 +95,18 @@ async function waitFor(what, fn, timeoutMs = 20000) {
   }
 }
 
+// Screenshots only when asked for (--screenshots DIR); the committed ones are refreshed with
+//   node tests/serve/browser_test.mjs --qscope build/qscope --screenshots screenshots
+async function shot(page, name) {
+  if (shots) await page.screenshot({ path: join(shots, name) });
+}
+
 let server;
 let context;
 const profile = mkdtempSync(join(tmpdir(), 'qscope-chromium-'));
 let failed = false;
 try {
-  mkdirSync(shots, { recursive: true });
+  if (shots) mkdirSync(shots, { recursive: true });
   server = startServer(['--demo', '--size', '1600x1000']);
   const url = await server.url;
   console.log(`url: ${url}`);
@@ -130,7 +137,7 @@ try {
   // the bar at 60% of its length is grey (value 0.25) once the resized frame is drawn
   await waitFor('the first resized frame', async () => near(await canvasPixel(page, 0.1 + 0.8 * 0.6, 0.7), kGrey));
   await waitFor('the bar at value 0.25', async () => near(await canvasPixel(page, 0.1 + 0.8 * 0.1, 0.7), kBlue));
-  await page.screenshot({ path: join(shots, 'remote_display_before.png') });
+  await shot(page, 'remote_display_before.png');
 
   // drag the slider from 0.25 to 0.85 (canvas coordinates are page coordinates + the box)
   const box = await canvas.boundingBox();
@@ -143,13 +150,13 @@ try {
   await waitFor('the bar to follow the slider', async () => near(await canvasPixel(page, 0.1 + 0.8 * 0.6, 0.7), kBlue));
   const beyond = await canvasPixel(page, 0.1 + 0.8 * 0.95, 0.7);
   if (!near(beyond, kGrey)) throw new Error(`bar overshot: pixel at 0.95 is ${beyond}`);
-  await page.screenshot({ path: join(shots, 'remote_display_after_drag.png') });
+  await shot(page, 'remote_display_after_drag.png');
   console.log('slider drag changed the picture: bar at 0.6 went grey -> blue');
 
   // the button: a click changes the click counter text (top-left label)
   await page.mouse.click(box.x + box.width * 0.25, box.y + box.height * 0.3);
   await page.waitForTimeout(500);
-  await page.screenshot({ path: join(shots, 'remote_display_after_click.png') });
+  await shot(page, 'remote_display_after_click.png');
 
   const code = await server.stop();
   server = null;
@@ -185,7 +192,7 @@ try {
       return n > 20 ? n : null;
     }, 30000);
     await page2.waitForTimeout(3000);  // background results (coarse, then refined)
-    await page2.screenshot({ path: join(shots, 'remote_display_explorer.png') });
+    await shot(page2, 'remote_display_explorer.png');
     console.log(`explorer served: ${distinct} distinct colours sampled; screenshot remote_display_explorer.png`);
   }
   const code2 = await server.stop();

@@ -32,7 +32,7 @@ struct TestServer {
   std::atomic<bool> failed{false};
 
   explicit TestServer(ServeOptions options = {}) {
-    options.port = 0;
+    options.vnc_port = 0;
     if (options.web_port != 0) options.web_port = -1;
     options.width = kW;
     options.height = kH;
@@ -55,7 +55,7 @@ struct TestServer {
     display->Stop();
     thread.join();
   }
-  int port() const { return display->port(); }
+  int port() const { return display->vnc_port(); }
 };
 
 // The client's picture equals the server's served framebuffer (RGB, exact: lossless encodings).
@@ -200,11 +200,16 @@ TEST_CASE("serve: a wrong password is refused and the right one accepted", "[ser
   test::TempDir dir;
   ServeOptions o;
   o.password_file = WritePassword(dir, "pw", "s3cret");
+  o.limits.login_backoff_ms = 100;  // waits 100 ms, then 200 ms after the second failure
   TestServer server(o);
   VncTestClient wrong, none, right;
   CHECK_FALSE(wrong.Connect(server.port(), "guess"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
   CHECK_FALSE(none.Connect(server.port(), ""));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   REQUIRE(right.Connect(server.port(), "s3cret"));
+  // libvncclient gives up on an empty password before sending a response: one failure counted
+  CHECK(server.display->stats().login_failures == 1);
   REQUIRE(right.PumpUntil([&] { return right.updates_received() > 0; }, 10000));
   REQUIRE(right.Click(ButtonX(kW), ButtonY(kH)));
   REQUIRE(right.PumpUntil([&] { return server.state.clicks.load() == 1; }, 10000));
@@ -309,15 +314,17 @@ TEST_CASE("serve: the web server hands out noVNC and nothing outside it", "[serv
   o.web_port = 0;
   TestServer server(o);
   REQUIRE(server.display->web_port() > 0);
-  const std::string url = server.display->Url();
-  CHECK(url.find("http://127.0.0.1:" + std::to_string(server.display->web_port()) + "/vnc.html?") ==
-        0);
-  CHECK(url.find("port=" + std::to_string(server.port())) != std::string::npos);
-  CHECK(url.find("resize=remote") != std::string::npos);
-  auto get = [&](const std::string& path) {
-    const std::string cmd =
-        "curl -s -o /dev/null -w '%{http_code} %{content_type}' --max-time 5 'http://127.0.0.1:" +
-        std::to_string(server.display->web_port()) + path + "'";
+  const std::string web = "http://127.0.0.1:" + std::to_string(server.display->web_port());
+  const std::string token = server.display->token();
+  REQUIRE(token.size() == 32);
+  CHECK(server.display->Url() == web + "/?token=" + token);
+  if (system("command -v curl >/dev/null 2>&1") != 0) {
+    WARN("curl not installed: HTTP checks skipped");
+    return;
+  }
+  auto get = [&](const std::string& path, const std::string& extra = "") {
+    const std::string cmd = "curl -s -o /dev/null -w '%{http_code} %{content_type}' --max-time 5 " +
+                            extra + " '" + web + path + "'";
     std::string out;
     if (FILE* p = popen(cmd.c_str(), "r")) {
       char buf[256];
@@ -326,16 +333,18 @@ TEST_CASE("serve: the web server hands out noVNC and nothing outside it", "[serv
     }
     return out;
   };
-  if (system("command -v curl >/dev/null 2>&1") != 0) {
-    WARN("curl not installed: HTTP checks skipped");
-    return;
-  }
-  CHECK(get("/vnc.html").rfind("200 text/html", 0) == 0);
-  CHECK(get("/core/rfb.js").rfind("200 text/javascript", 0) == 0);
-  CHECK(get("/").rfind("302", 0) == 0);
-  CHECK(get("/../../etc/passwd").rfind("404", 0) == 0);
-  CHECK(get("/%2e%2e/%2e%2e/etc/passwd").rfind("404", 0) == 0);
-  CHECK(get("/nonexistent.js").rfind("404", 0) == 0);
+  const std::string cookie =
+      "-b 'qscope_token_" + std::to_string(server.display->web_port()) + "=" + token + "'";
+  CHECK(get("/?token=" + token).rfind("302", 0) == 0);
+  CHECK(get("/vnc.html", cookie).rfind("200 text/html", 0) == 0);
+  CHECK(get("/core/rfb.js", cookie).rfind("200 text/javascript", 0) == 0);
+  CHECK(get("/core/rfb.js?token=" + token).rfind("200 text/javascript", 0) == 0);
+  CHECK(get("/../../etc/passwd", cookie).rfind("404", 0) == 0);
+  CHECK(get("/%2e%2e/%2e%2e/etc/passwd", cookie).rfind("404", 0) == 0);
+  CHECK(get("/nonexistent.js", cookie).rfind("404", 0) == 0);
+  // without the token nothing is served, not even what exists
+  CHECK(get("/vnc.html").rfind("403", 0) == 0);
+  CHECK(get("/core/rfb.js?token=" + std::string(32, '0')).rfind("403", 0) == 0);
 }
 
 }  // namespace qscope::serve

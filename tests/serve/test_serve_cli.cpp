@@ -122,9 +122,10 @@ class ServeProcess {
   std::string output_;
 };
 
+// The native VNC port a started server printed, or -1.
 int StartedPort(ServeProcess& p) {
   std::smatch m;
-  p.WaitFor(std::regex("on 127\\.0\\.0\\.1:([0-9]+)"), 60000, &m);
+  p.WaitFor(std::regex("VNC viewers connect to 127\\.0\\.0\\.1:([0-9]+)"), 60000, &m);
   return m.empty() ? -1 : std::stoi(m[1]);
 }
 
@@ -186,11 +187,23 @@ TEST_CASE("serve cli: bad flags exit 2 with one line naming flag and value", "[s
   const Case cases[] = {
       {"serve --size 10x10", "--size 10x10"},
       {"serve --size big", "--size big"},
-      {"serve --port 70000", "--port 70000"},
+      {"serve --web-port 70000", "--web-port 70000"},
+      {"serve --vnc-port 70000", "--vnc-port 70000"},
       {"serve --web-port -5", "--web-port -5"},
+      {"serve --web-port -1", "--web-port -1"},  // and no --vnc-port: nothing to serve
+      {"serve --vnc-port 6080", "--vnc-port 6080"},
+      {"serve --port 5900", "--port 5900"},
       {"serve --listen not-an-address", "--listen not-an-address"},
       {"serve --listen 0.0.0.0", "--listen 0.0.0.0"},
+      {"serve --listen 0.0.0.0 --web-port -1 --vnc-port 0", "--listen 0.0.0.0"},
       {"serve --password-file /nonexistent/pw", "--password-file /nonexistent/pw"},
+      {"serve --password-file /dev/null", "--password-file /dev/null"},
+      {"serve --token-file /dev/zero", "--token-file /dev/zero"},
+      {"serve --no-token", "--no-token"},
+      {"serve --tls-cert /nonexistent/cert.pem", "--tls-cert /nonexistent/cert.pem"},
+      {"serve --tls-key /nonexistent/key.pem", "--tls-key /nonexistent/key.pem"},
+      {"serve --allow-origin evil.example", "--allow-origin evil.example"},
+      {"serve --max-viewers 0", "--max-viewers 0"},
       {"serve --max-fps 0", "--max-fps"},
       {"serve --run /nonexistent/run", "--run /nonexistent/run"},
   };
@@ -201,25 +214,28 @@ TEST_CASE("serve cli: bad flags exit 2 with one line naming flag and value", "[s
     CHECK(r.output.find(c.expect) != std::string::npos);
     CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
   }
-  // the non-loopback refusal points to the safe way
+  // the non-loopback refusal points to the safe ways
   const auto r = qscope::test::RunQscope("serve --listen 0.0.0.0");
   CHECK(r.output.find("SSH tunnel") != std::string::npos);
+  CHECK(r.output.find("--tls-cert") != std::string::npos);
   CHECK(r.output.find("--insecure") != std::string::npos);
 }
 
 TEST_CASE("serve cli: prints one working URL and stops cleanly on SIGTERM and SIGINT",
           "[serve][cli]") {
   for (int sig : {SIGTERM, SIGINT}) {
-    ServeProcess p({"--demo", "--port", "0", "--web-port", "0", "--size", "640x400"});
+    ServeProcess p({"--demo", "--vnc-port", "0", "--web-port", "0", "--size", "640x400"});
     std::smatch m;
-    p.WaitFor(
-        std::regex(
-            "open (http://127\\.0\\.0\\.1:([0-9]+)/vnc\\.html\\?host=127\\.0\\.0\\.1&port=([0-9]+)"
-            "&autoconnect=1&resize=remote\\S*)"),
-        60000, &m);
+    p.WaitFor(std::regex("open (http://127\\.0\\.0\\.1:([0-9]+)/\\?token=([0-9a-f]{32}))\n"), 60000,
+              &m);
     INFO(p.output());
     REQUIRE_FALSE(m.empty());
-    const int vnc_port = std::stoi(m[3]);
+    CHECK(p.output().find("whoever has it can control the session") != std::string::npos);
+    std::smatch v;
+    p.WaitFor(std::regex("VNC viewers connect to 127\\.0\\.0\\.1:([0-9]+) \\(no password\\)"),
+              10000, &v);
+    REQUIRE_FALSE(v.empty());
+    const int vnc_port = std::stoi(v[1]);
     VncTestClient c;
     REQUIRE(c.Connect(vnc_port));
     REQUIRE(c.PumpUntil([&] { return c.updates_received() > 0; }, 20000));
@@ -235,7 +251,7 @@ TEST_CASE(
     "[serve][soak]") {
   const char* env = std::getenv("QSCOPE_SERVE_SOAK_SECONDS");
   const int seconds = env ? std::max(5, std::atoi(env)) : 20;
-  ServeProcess p({"--demo", "--port", "0", "--web-port", "-1", "--size", "640x400"});
+  ServeProcess p({"--demo", "--vnc-port", "0", "--web-port", "-1", "--size", "640x400"});
   const int port = StartedPort(p);
   INFO(p.output());
   REQUIRE(port > 0);
