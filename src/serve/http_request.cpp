@@ -144,6 +144,10 @@ HttpParseResult ParseHttpRequestHead(std::string_view data, const HttpLimits& li
   bool first = true;
   for (;;) {
     const size_t end = data.find("\r\n", pos);
+    // a bare LF is refused at once, not waited on until the timeout
+    const size_t lf = data.find('\n', pos);
+    if (lf != std::string_view::npos && (lf == 0 || data[lf - 1] != '\r'))
+      return Error(400, "bare LF");
     if (end == std::string_view::npos) {
       // no complete line yet: fail early when the limits cannot be met any more
       const size_t partial = data.size() - pos;

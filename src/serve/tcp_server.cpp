@@ -140,6 +140,9 @@ void TcpServer::AcceptLoop() {
     try {
       raw->thread_ = std::thread([this, raw] {
         handler_(*raw);
+        // the peer sees the end now; the descriptor itself is closed when the thread is joined
+        // (another thread may still call shutdown on it until then)
+        shutdown(raw->fd(), SHUT_RDWR);
         raw->done_ = true;
       });
     } catch (const std::system_error&) {

@@ -2,7 +2,7 @@
 # process (flags, signals, soak), and a real browser (node + playwright-core + Debian chromium).
 pkg_check_modules(QSCOPE_VNCCLIENT REQUIRED IMPORTED_TARGET libvncclient)
 qscope_add_test_suite(qscope_serve_tests
-  SOURCES test_remote_display.cpp test_serve_cli.cpp test_serve_protocol.cpp test_serve_units.cpp
+  SOURCES test_remote_display.cpp test_serve_cli.cpp test_serve_front.cpp test_serve_protocol.cpp test_serve_units.cpp
   LIBS qscope_serve PkgConfig::QSCOPE_VNCCLIENT)
 target_include_directories(qscope_serve_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(qscope_serve_tests qscope)
