@@ -16,6 +16,7 @@ option(QSCOPE_WERROR "Treat warnings as errors (CI sets it)" OFF)
 option(QSCOPE_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(QSCOPE_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(QSCOPE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(QSCOPE_FUZZ "Build the libFuzzer harnesses (clang) and their ctest entries (label fuzz)" OFF)
 
 # Flags every qscope target shares. Contraction off and no fast-math: the core must match
 # Gymnasium's float64 arithmetic to the last bit (GCC would otherwise fuse a*b+c into FMA).
@@ -62,4 +63,8 @@ if(QSCOPE_BUILD_TESTS)
 endif()
 if(QSCOPE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(QSCOPE_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()

@@ -18,6 +18,7 @@ PACKAGES=(
   libosmesa6-dev libimgui-dev libstb-dev # render: off-screen GL, UI, PNG
   fonts-dejavu-core                      # render: UI font
   libvncserver-dev novnc                 # serve: VNC server, browser client
+  libgnutls28-dev openssl                # serve: https/wss (GnuTLS); openssl makes test certificates
   nodejs npm chromium                    # serve: browser test (playwright-core drives chromium)
 )
 EXTRA_PACKAGES_FILE=scripts/packages-extra.txt  # optional, one name per line

@@ -143,25 +143,33 @@ HttpParseResult ParseHttpRequestHead(std::string_view data, const HttpLimits& li
   size_t pos = 0;
   bool first = true;
   for (;;) {
+    // Errors are reported in the order their bytes arrive (the earliest offending byte wins),
+    // so that a head parsed whole gets the same answer as one read piece by piece.
     const size_t end = data.find("\r\n", pos);
-    // a bare LF is refused at once, not waited on until the timeout
-    const size_t lf = data.find('\n', pos);
-    if (lf != std::string_view::npos && (lf == 0 || data[lf - 1] != '\r'))
-      return Error(400, "bare LF");
-    if (end == std::string_view::npos) {
-      // no complete line yet: fail early when the limits cannot be met any more
-      const size_t partial = data.size() - pos;
-      if (partial > limits.max_line_bytes)
-        return Error(first ? 414 : 431, first ? "request line too long" : "header line too long");
-      if (data.size() > limits.max_head_bytes) return Error(431, "request head too large");
-      return {};
+    const bool complete = end != std::string_view::npos;
+    const size_t line_end = complete ? end : data.size();
+    size_t error_at = std::string_view::npos;
+    HttpParseResult error;
+    auto consider = [&](size_t at, int status, const char* why) {
+      if (at < error_at) {
+        error_at = at;
+        error = Error(status, why);
+      }
+    };
+    const std::string_view so_far = data.substr(pos, line_end - pos);
+    if (const size_t lf = so_far.find('\n'); lf != so_far.npos) consider(pos + lf, 400, "bare LF");
+    // a CR before the line's CRLF is bare once the byte after it is known
+    if (const size_t cr = so_far.find('\r'); cr != so_far.npos && pos + cr + 1 < data.size())
+      consider(pos + cr + 1, 400, "bare CR");
+    if (line_end - pos > limits.max_line_bytes) {
+      consider(pos + limits.max_line_bytes, first ? 414 : 431,
+               first ? "request line too long" : "header line too long");
     }
-    if (end + 2 > limits.max_head_bytes) return Error(431, "request head too large");
+    if (limits.max_head_bytes < (complete ? end + 2 : data.size()))
+      consider(limits.max_head_bytes, 431, "request head too large");
+    if (error_at != std::string_view::npos) return error;
+    if (!complete) return {};
     const std::string_view line = data.substr(pos, end - pos);
-    if (line.size() > limits.max_line_bytes)
-      return Error(first ? 414 : 431, first ? "request line too long" : "header line too long");
-    if (line.find('\r') != line.npos || line.find('\n') != line.npos)
-      return Error(400, "bare CR or LF");
     pos = end + 2;
     if (first) {
       if (line.empty()) return Error(400, "empty request line");

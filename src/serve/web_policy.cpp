@@ -12,29 +12,6 @@
 namespace qscope::serve {
 namespace {
 
-std::string HtmlEscape(std::string_view s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out.push_back(c);
-    }
-  }
-  return out;
-}
-
 std::string Page(const std::string& title, const std::string& text) {
   return "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>qscope serve: " + title +
          "</title></head>\n<body style=\"font-family:sans-serif;margin:3em\"><h1>" + title +
@@ -263,9 +240,10 @@ WebDecision DecideWebRequest(const HttpRequest& req, const WebPolicyConfig& conf
     const std::string* origin = req.Header("origin");
     // browsers always send Origin on a WebSocket; tools without one still need the token
     if (origin && !OriginAllowed(*origin, *host_header, config)) {
+      // nothing of the request is echoed back
       return Refuse(403, WebRefusal::kOrigin, "origin not allowed",
-                    "A page from " + HtmlEscape(*origin) +
-                        " may not open this session (see qscope serve --allow-origin).");
+                    "Pages from other sites may not open this session (see qscope serve "
+                    "--allow-origin).");
     }
   }
   bool token_from_query = false;

@@ -1,0 +1,49 @@
+# libFuzzer harnesses (QSCOPE_FUZZ=ON; clang only, never in the default build):
+#   cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DQSCOPE_FUZZ=ON
+#   cmake --build build-fuzz --target qscope_fuzzers
+#   (cd build-fuzz && ctest -L fuzz --output-on-failure)      # each harness for QSCOPE_FUZZ_SECONDS
+#   build-fuzz/tests/fuzz/fuzz_web_front -runs=1000000 build-fuzz/tests/fuzz/corpus/fuzz_web_front \
+#       tests/fuzz/seeds/web_front                              # a long run
+# New inputs go to build-fuzz/tests/fuzz/corpus/<name>, never into the source tree.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "QSCOPE_FUZZ needs clang (libFuzzer): configure with "
+                      "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+endif()
+set(QSCOPE_FUZZ_SECONDS 30 CACHE STRING "Seconds each harness runs in ctest (label fuzz)")
+add_custom_target(qscope_fuzzers)
+
+# qscope_add_fuzzer(NAME <name> SOURCES <harness and code under test>... [LIBS <targets>...]
+#                   [SEEDS <directory of seed inputs>])
+# Builds <name> with libFuzzer, AddressSanitizer and UBSan (the code under test is compiled into
+# it, so it is instrumented too) and registers the ctest entry fuzz_<name> (label fuzz), which
+# runs it for QSCOPE_FUZZ_SECONDS from the seeds and fails on a crash, a leak or a timeout.
+function(qscope_add_fuzzer)
+  cmake_parse_arguments(F "" "NAME;SEEDS" "SOURCES;LIBS" ${ARGN})
+  add_executable(${F_NAME} ${F_SOURCES})
+  set(flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+            -fno-omit-frame-pointer -g -O1)
+  target_compile_options(${F_NAME} PRIVATE ${flags})
+  target_link_options(${F_NAME} PRIVATE ${flags})
+  target_include_directories(${F_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${F_NAME} PRIVATE ${F_LIBS})
+  set_target_properties(${F_NAME} PROPERTIES CXX_STANDARD 20 CXX_STANDARD_REQUIRED ON)
+  add_dependencies(qscope_fuzzers ${F_NAME})
+  set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus/${F_NAME})
+  file(MAKE_DIRECTORY ${corpus})
+  add_test(NAME ${F_NAME}
+           COMMAND ${F_NAME} -max_total_time=${QSCOPE_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
+                   -print_final_stats=1 ${corpus} ${F_SEEDS}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  math(EXPR limit "${QSCOPE_FUZZ_SECONDS} * 3 + 60")
+  set_tests_properties(${F_NAME} PROPERTIES LABELS fuzz TIMEOUT ${limit})
+endfunction()
+
+# The web front's parsers and policy: request heads, the decision on each request, WebSocket
+# frames (seeds: connections recorded from Chromium running noVNC, see capture_web_seeds.mjs).
+pkg_check_modules(QSCOPE_FUZZ_GNUTLS REQUIRED IMPORTED_TARGET gnutls)
+set(serve ${PROJECT_SOURCE_DIR}/src/serve)
+qscope_add_fuzzer(NAME fuzz_web_front
+  SOURCES fuzz_web_front.cpp ${serve}/http_request.cpp ${serve}/websocket.cpp
+          ${serve}/web_policy.cpp ${serve}/serve_options.cpp ${serve}/unique_fd.cpp
+  LIBS PkgConfig::QSCOPE_FUZZ_GNUTLS
+  SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/web_front)
