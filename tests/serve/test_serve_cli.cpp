@@ -1,6 +1,7 @@
-// `qscope serve` as a process: flag validation, the loopback/password rule, clean shutdown on
-// SIGINT/SIGTERM, and the robustness soak (connect/disconnect churn plus garbage senders while a
-// steady viewer keeps clicking; the server's RSS must stay flat).
+// `qscope serve` as a process: flag validation, the loopback/TLS/password rules, clean shutdown
+// on SIGINT/SIGTERM, log lines that do not multiply with attacks, and the robustness soak
+// (connect/disconnect churn plus raw and WebSocket garbage senders while a steady viewer keeps
+// clicking; the server's RSS must stay flat).
 //
 // The soak runs QSCOPE_SERVE_SOAK_SECONDS seconds (default 20; the issue's full run is 60:
 // `QSCOPE_SERVE_SOAK_SECONDS=60 ./qscope_serve_tests "[soak]"`).
@@ -10,6 +11,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -29,9 +31,11 @@
 #include "support/run_command.h"
 #include "support/temp_dir.h"
 #include "vnc_test_client.h"
+#include "ws_test_client.h"
 
 namespace {
 
+using qscope::serve::testing::TestConnection;
 using qscope::serve::testing::VncTestClient;
 using Clock = std::chrono::steady_clock;
 
@@ -177,6 +181,43 @@ void GarbageClient(int port, uint32_t seed, bool handshake) {
   close(fd);
 }
 
+// A WebSocket client of the web front that sends random frames (and sometimes random bytes
+// before the upgrade is even answered), then goes.
+void WebSocketGarbageClient(int web_port, const std::string& token, uint32_t seed) {
+  std::mt19937 rng(seed);
+  TestConnection c;
+  if (!c.Connect(web_port)) return;
+  const std::string origin = "http://127.0.0.1:" + std::to_string(web_port);
+  std::string bytes = qscope::serve::testing::UpgradeRequest(
+      web_port, "/websockify?token=" + token, rng() % 8 == 0 ? "http://evil.example" : origin);
+  const int frames = static_cast<int>(rng() % 6);
+  for (int i = 0; i < frames; ++i) {
+    std::string payload(rng() % 600, '\0');
+    for (auto& b : payload) b = static_cast<char>(rng());
+    if (rng() % 3 == 0) payload = "RFB 003.008\n" + payload;
+    const uint8_t b0 = static_cast<uint8_t>(rng() % 4 == 0 ? rng() : 0x82);
+    bytes += qscope::serve::testing::MaskedFrame(b0, payload, rng() % 8 != 0);
+  }
+  if (rng() % 2) {
+    c.Send(bytes);  // all at once, before the 101
+  } else {
+    const size_t head = bytes.find("\r\n\r\n") + 4;
+    c.Send(bytes.substr(0, head));
+    c.ReadHead(2000);
+    c.Send(bytes.substr(head));
+  }
+  c.ReadToEnd(static_cast<int>(rng() % 300));
+}
+
+// Lines of `output` that contain `text`.
+int CountLines(const std::string& output, const std::string& text) {
+  std::istringstream in(output);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) n += line.find(text) != std::string::npos;
+  return n;
+}
+
 }  // namespace
 
 TEST_CASE("serve cli: bad flags exit 2 with one line naming flag and value", "[serve][cli]") {
@@ -245,19 +286,65 @@ TEST_CASE("serve cli: prints one working URL and stops cleanly on SIGTERM and SI
   }
 }
 
+TEST_CASE("serve cli: floods of bad logins and requests are logged once, not per attempt",
+          "[serve][cli]") {
+  qscope::test::TempDir dir;
+  const std::string pw = dir.File("pw");
+  std::ofstream(pw) << "s3cret\n";
+  chmod(pw.c_str(), 0600);
+  ServeProcess p(
+      {"--demo", "--vnc-port", "0", "--web-port", "0", "--size", "320x200", "--password-file", pw});
+  std::smatch m;
+  p.WaitFor(std::regex("open http://127\\.0\\.0\\.1:([0-9]+)/\\?token="), 60000, &m);
+  REQUIRE_FALSE(m.empty());
+  const int web_port = std::stoi(m[1]);
+  const int port = StartedPort(p);
+  INFO(p.output());
+  REQUIRE(port > 0);
+  int attempts = 0;
+  for (int i = 0; i < 20; ++i) {
+    VncTestClient c;
+    CHECK_FALSE(c.Connect(port, "guess" + std::to_string(i)));
+    ++attempts;
+  }
+  for (int i = 0; i < 50; ++i) {
+    TestConnection c;
+    REQUIRE(c.Connect(web_port));
+    c.Send(qscope::serve::testing::GetRequest(web_port, "/vnc.html"));
+    c.ReadHead(5000);
+  }
+  p.Drain(500);
+  const std::string& out = p.output();
+  const int failures = CountLines(out, "wrong VNC password from 127.0.0.1");
+  WARN(attempts << " bad logins gave " << failures << " failure lines and "
+                << CountLines(out, "during its login back-off") << " back-off lines");
+  // the back-off makes most attempts refusals; each failure is one line, refusals one in all
+  CHECK(failures >= 1);
+  CHECK(failures <= 5);
+  CHECK(CountLines(out, "during its login back-off") == 1);
+  CHECK(CountLines(out, "refused a request without the right token") == 1);
+  CHECK(p.Signal(SIGTERM, 15000) == 0);
+}
+
 TEST_CASE(
     "serve cli: 8 churning clients and garbage senders do not disturb a steady viewer and RSS "
     "stays flat",
     "[serve][soak]") {
   const char* env = std::getenv("QSCOPE_SERVE_SOAK_SECONDS");
   const int seconds = env ? std::max(5, std::atoi(env)) : 20;
-  ServeProcess p({"--demo", "--vnc-port", "0", "--web-port", "-1", "--size", "640x400"});
+  ServeProcess p({"--demo", "--vnc-port", "0", "--web-port", "0", "--size", "640x400"});
+  std::smatch url;
+  p.WaitFor(std::regex("open http://127\\.0\\.0\\.1:([0-9]+)/\\?token=([0-9a-f]{32})"), 60000,
+            &url);
+  REQUIRE_FALSE(url.empty());
+  const int web_port = std::stoi(url[1]);
+  const std::string token = url[2];
   const int port = StartedPort(p);
   INFO(p.output());
   REQUIRE(port > 0);
 
   std::atomic<bool> stop{false};
-  std::atomic<long> connects{0}, first_frames{0}, garbage{0};
+  std::atomic<long> connects{0}, first_frames{0}, garbage{0}, ws_garbage{0};
   auto churn = [&](int id) {
     std::mt19937 rng(1000 + id);
     while (!stop) {
@@ -293,9 +380,18 @@ TEST_CASE(
   REQUIRE(steady.Connect(port));
   REQUIRE(steady.PumpUntil([&] { return steady.updates_received() > 0; }, 20000));
 
+  auto ws_junk = [&](int id) {
+    uint32_t seed = 5000 + 1000 * id;
+    while (!stop) {
+      WebSocketGarbageClient(web_port, token, seed++);
+      ++ws_garbage;
+    }
+  };
+
   std::vector<std::thread> threads;
   for (int i = 0; i < 8; ++i) threads.emplace_back(churn, i);
   for (int i = 0; i < 2; ++i) threads.emplace_back(junk, i);
+  for (int i = 0; i < 2; ++i) threads.emplace_back(ws_junk, i);
 
   long rss_start = -1, rss_half = -1, rss_end = -1, rss_max = 0;
   std::ostringstream rss_series;
@@ -334,12 +430,14 @@ TEST_CASE(
   late.Close();
 
   WARN("soak " << seconds << " s: " << connects << " connections (" << first_frames
-               << " waited for a frame), " << garbage << " garbage senders, steady viewer "
-               << clicks_ok << "/" << clicks_sent << " clicks seen (" << click_retries
-               << " retried); RSS " << rss_start << " kB after warm-up, " << rss_end
-               << " kB at the end, max " << rss_max << " kB; MB every ~5 s:" << rss_series.str());
+               << " waited for a frame), " << garbage << " raw and " << ws_garbage
+               << " WebSocket garbage senders, steady viewer " << clicks_ok << "/" << clicks_sent
+               << " clicks seen (" << click_retries << " retried); RSS " << rss_start
+               << " kB after warm-up, " << rss_end << " kB at the end, max " << rss_max
+               << " kB; MB every ~5 s:" << rss_series.str());
   CHECK(connects > 8 * seconds / 4);
   CHECK(garbage > seconds);
+  CHECK(ws_garbage > seconds);
   CHECK(clicks_ok == clicks_sent);
   CHECK(rss_end - rss_start < 8 * 1024);  // flat: ~1,100 connections at ~13 kB each would be 14 MB
   CHECK(p.Signal(SIGTERM, 15000) == 0);
