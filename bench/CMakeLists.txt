@@ -10,11 +10,13 @@ target_link_libraries(qscope_bench_learning PRIVATE qscope_core benchmark::bench
 target_compile_options(qscope_bench_learning PRIVATE -O3)
 set_target_properties(qscope_bench_learning PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-# Remote display: VNC pointer-to-update latency at 1600x1000 and idle bytes (see bench_serve.cpp).
+# Remote display: pointer-to-update latency at 1600x1000 and idle bytes, native VNC vs ws vs wss
+# (see bench_serve.cpp).
 if(QSCOPE_GUI AND TARGET qscope_serve)
   pkg_check_modules(QSCOPE_BENCH_VNCCLIENT REQUIRED IMPORTED_TARGET libvncclient)
   add_executable(qscope_bench_serve bench_serve.cpp)
-  target_include_directories(qscope_bench_serve PRIVATE ${PROJECT_SOURCE_DIR}/tests/serve)
+  target_include_directories(qscope_bench_serve PRIVATE ${PROJECT_SOURCE_DIR}/tests/serve
+                             ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(qscope_bench_serve PRIVATE qscope_serve PkgConfig::QSCOPE_BENCH_VNCCLIENT qscope_flags)
   set_target_properties(qscope_bench_serve PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
