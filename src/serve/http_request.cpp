@@ -161,7 +161,10 @@ HttpParseResult ParseHttpRequestHead(std::string_view data, const HttpLimits& li
     // a CR before the line's CRLF is bare once the byte after it is known
     if (const size_t cr = so_far.find('\r'); cr != so_far.npos && pos + cr + 1 < data.size())
       consider(pos + cr + 1, 400, "bare CR");
-    if (line_end - pos > limits.max_line_bytes) {
+    // a CR that ends the bytes so far may be the start of the line's CRLF: not counted yet
+    size_t line_bytes = line_end - pos;
+    if (!complete && line_bytes > 0 && data.back() == '\r') --line_bytes;
+    if (line_bytes > limits.max_line_bytes) {
       consider(pos + limits.max_line_bytes, first ? 414 : 431,
                first ? "request line too long" : "header line too long");
     }

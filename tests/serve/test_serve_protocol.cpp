@@ -177,6 +177,37 @@ TEST_CASE("serve http: malformed, oversized and smuggling-prone heads are refuse
         HttpParseState::kComplete);
 }
 
+TEST_CASE("serve http: a head read piece by piece gets the answer it gets whole", "[serve]") {
+  // found by fuzz_web_front: the answer depended on how the bytes arrived (a line of exactly the
+  // limit whose CR ended a read was called too long; a bare LF far ahead beat an earlier error)
+  HttpLimits small;
+  small.max_head_bytes = 2048;
+  small.max_line_bytes = 512;
+  small.max_headers = 16;
+  const std::vector<std::string> heads = {
+      "GET /" + std::string(498, 'a') + " HTTP/1.1\r\nHost: h\r\n\r\n",  // line of 512 exactly
+      "G(T /" + std::string(498, 'a') + " HTTP/1.1\r\nHost: h\r\n\r\n",  // ... and malformed
+      "GET /" + std::string(600, 'a') + "\n",                            // too long, then LF
+      "GET / HTTP/1.1\r\nX: " + std::string(600, 'x') + "\r\n\r\n",
+      "GET / HTTP/1.1\r\n" + std::string(30, 'y') + ": 1\r\nBad Name: 2\r\n\n",
+      "GET / HTTP/1.1\r\nHost: h\r\nA: b\rc\r\n\r\n",
+  };
+  for (const std::string& head : heads) {
+    INFO(head.substr(0, 40));
+    HttpRequest req;
+    const HttpParseResult whole = ParseHttpRequestHead(head, small, &req);
+    HttpParseResult piecewise;
+    for (size_t n = 1; n <= head.size(); ++n) {
+      piecewise = ParseHttpRequestHead(std::string_view(head).substr(0, n), small, &req);
+      if (piecewise.state != HttpParseState::kIncomplete) break;
+    }
+    CHECK(piecewise.state == whole.state);
+    CHECK(piecewise.status == whole.status);
+  }
+  HttpRequest req;
+  CHECK(ParseHttpRequestHead(heads[0], small, &req).state == HttpParseState::kComplete);
+}
+
 TEST_CASE("serve http: percent-decoding", "[serve]") {
   std::string out;
   CHECK(PercentDecode("%2e%2E/a+b", false, &out));
