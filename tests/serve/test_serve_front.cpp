@@ -168,7 +168,10 @@ TEST_CASE("serve front: the input that made LibVNCServer 0.9.14 free twice reall
   REQUIRE(write(parent.get(), frame.data(), frame.size()) == static_cast<ssize_t>(frame.size()));
   int status = 0;
   REQUIRE(waitpid(pid, &status, 0) == pid);
-  CHECK(WIFSIGNALED(status));
+  // glibc aborts ("free(): double free detected"); under AddressSanitizer the child reports the
+  // double free and exits 1 instead. Surviving would be _exit(0).
+  INFO("child status " << status);
+  CHECK_FALSE((WIFEXITED(status) && WEXITSTATUS(status) == 0));
   if (WIFSIGNALED(status)) CHECK(WTERMSIG(status) == SIGABRT);
 }
 
