@@ -14,110 +14,14 @@
 
 #include "serve/demo_ui.h"
 #include "serve/remote_display.h"
+#include "serve_test_server.h"
 #include "support/temp_dir.h"
 #include "vnc_test_client.h"
 
 namespace qscope::serve {
 namespace {
 
-using testing::VncTestClient;
-
-constexpr int kW = 640, kH = 400;  // small: llvmpipe frames are cheap on a busy 2-core machine
-
-// The demo served on a free port, rendering on its own thread.
-struct TestServer {
-  DemoState state;
-  std::unique_ptr<RemoteDisplay> display;
-  std::thread thread;
-  std::atomic<bool> failed{false};
-
-  explicit TestServer(ServeOptions options = {}) {
-    options.port = 0;
-    if (options.web_port != 0) options.web_port = -1;
-    options.width = kW;
-    options.height = kH;
-    options.verbose =
-        std::getenv("QSCOPE_SERVE_VERBOSE") != nullptr;  // LibVNCServer's log on stderr
-    display = std::make_unique<RemoteDisplay>(options, MakeDemoApp(state));
-    thread = std::thread([this] {
-      try {
-        display->Run();
-      } catch (...) {
-        failed = true;
-      }
-    });
-    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-    while (!display->Ready() && !failed && std::chrono::steady_clock::now() < end) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-  }
-  ~TestServer() {
-    display->Stop();
-    thread.join();
-  }
-  int port() const { return display->port(); }
-};
-
-// The client's picture equals the server's served framebuffer (RGB, exact: lossless encodings).
-std::string g_mismatch;  // the first difference SameAsServer saw, for failure messages
-bool SameAsServer(const VncTestClient& c, const RemoteDisplay& d) {
-  const render::RgbaImage img = d.Snapshot();
-  if (img.width != c.width() || img.height != c.height()) {
-    g_mismatch = "size " + std::to_string(c.width()) + "x" + std::to_string(c.height()) +
-                 " vs server " + std::to_string(img.width) + "x" + std::to_string(img.height);
-    return false;
-  }
-  const std::vector<uint8_t> px = c.Pixels();
-  for (size_t i = 0; i < px.size(); i += 4) {
-    if (px[i] != img.pixels[i] || px[i + 1] != img.pixels[i + 1] ||
-        px[i + 2] != img.pixels[i + 2]) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "pixel %zu: client %d,%d,%d server %d,%d,%d", i / 4, px[i],
-                    px[i + 1], px[i + 2], img.pixels[i], img.pixels[i + 1], img.pixels[i + 2]);
-      g_mismatch = buf;
-      return false;
-    }
-  }
-  return true;
-}
-
-// Pumps `c` until its picture equals the served one; reports the last difference on failure.
-#define REQUIRE_SAME_AS_SERVER(c, server)                                                   \
-  do {                                                                                      \
-    const bool same_ = (c).PumpUntil(                                                       \
-        [&] { return (c).updates_received() > 0 && SameAsServer((c), *(server).display); }, \
-        10000);                                                                             \
-    INFO(g_mismatch);                                                                       \
-    REQUIRE(same_);                                                                         \
-  } while (0)
-
-bool WaitUntil(const std::function<bool()>& pred, int timeout_ms) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return true;
-}
-
-// demo layout (demo_ui.h)
-int ButtonX(int w) { return w / 4; }
-int ButtonY(int h) { return h * 3 / 10; }
-int SliderX(int w, double value) { return static_cast<int>(w * (0.10 + 0.80 * value)); }
-int SliderY(int h) { return h / 2; }
-uint32_t BarPixel(const VncTestClient& c, double fraction) {
-  return c.Rgb(static_cast<int>(c.width() * (0.10 + 0.80 * fraction)), c.height() * 7 / 10);
-}
-constexpr uint32_t kBarBlue = 40 << 16 | 110 << 8 | 200;
-constexpr uint32_t kBarGrey = 220 << 16 | 220 << 8 | 220;
-
-std::string WritePassword(const test::TempDir& dir, const std::string& name,
-                          const std::string& pw) {
-  const std::string path = dir.File(name);
-  std::ofstream(path) << pw << "\n";
-  chmod(path.c_str(), 0600);
-  return path;
-}
+using namespace testing;
 
 }  // namespace
 
@@ -200,11 +104,16 @@ TEST_CASE("serve: a wrong password is refused and the right one accepted", "[ser
   test::TempDir dir;
   ServeOptions o;
   o.password_file = WritePassword(dir, "pw", "s3cret");
+  o.limits.login_backoff_ms = 100;  // waits 100 ms, then 200 ms after the second failure
   TestServer server(o);
   VncTestClient wrong, none, right;
   CHECK_FALSE(wrong.Connect(server.port(), "guess"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
   CHECK_FALSE(none.Connect(server.port(), ""));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   REQUIRE(right.Connect(server.port(), "s3cret"));
+  // libvncclient gives up on an empty password before sending a response: one failure counted
+  CHECK(server.display->stats().login_failures == 1);
   REQUIRE(right.PumpUntil([&] { return right.updates_received() > 0; }, 10000));
   REQUIRE(right.Click(ButtonX(kW), ButtonY(kH)));
   REQUIRE(right.PumpUntil([&] { return server.state.clicks.load() == 1; }, 10000));
@@ -309,15 +218,17 @@ TEST_CASE("serve: the web server hands out noVNC and nothing outside it", "[serv
   o.web_port = 0;
   TestServer server(o);
   REQUIRE(server.display->web_port() > 0);
-  const std::string url = server.display->Url();
-  CHECK(url.find("http://127.0.0.1:" + std::to_string(server.display->web_port()) + "/vnc.html?") ==
-        0);
-  CHECK(url.find("port=" + std::to_string(server.port())) != std::string::npos);
-  CHECK(url.find("resize=remote") != std::string::npos);
-  auto get = [&](const std::string& path) {
-    const std::string cmd =
-        "curl -s -o /dev/null -w '%{http_code} %{content_type}' --max-time 5 'http://127.0.0.1:" +
-        std::to_string(server.display->web_port()) + path + "'";
+  const std::string web = "http://127.0.0.1:" + std::to_string(server.display->web_port());
+  const std::string token = server.display->token();
+  REQUIRE(token.size() == 32);
+  CHECK(server.display->Url() == web + "/?token=" + token);
+  if (system("command -v curl >/dev/null 2>&1") != 0) {
+    WARN("curl not installed: HTTP checks skipped");
+    return;
+  }
+  auto get = [&](const std::string& path, const std::string& extra = "") {
+    const std::string cmd = "curl -s -o /dev/null -w '%{http_code} %{content_type}' --max-time 5 " +
+                            extra + " '" + web + path + "'";
     std::string out;
     if (FILE* p = popen(cmd.c_str(), "r")) {
       char buf[256];
@@ -326,16 +237,18 @@ TEST_CASE("serve: the web server hands out noVNC and nothing outside it", "[serv
     }
     return out;
   };
-  if (system("command -v curl >/dev/null 2>&1") != 0) {
-    WARN("curl not installed: HTTP checks skipped");
-    return;
-  }
-  CHECK(get("/vnc.html").rfind("200 text/html", 0) == 0);
-  CHECK(get("/core/rfb.js").rfind("200 text/javascript", 0) == 0);
-  CHECK(get("/").rfind("302", 0) == 0);
-  CHECK(get("/../../etc/passwd").rfind("404", 0) == 0);
-  CHECK(get("/%2e%2e/%2e%2e/etc/passwd").rfind("404", 0) == 0);
-  CHECK(get("/nonexistent.js").rfind("404", 0) == 0);
+  const std::string cookie =
+      "-b 'qscope_token_" + std::to_string(server.display->web_port()) + "=" + token + "'";
+  CHECK(get("/?token=" + token).rfind("302", 0) == 0);
+  CHECK(get("/vnc.html", cookie).rfind("200 text/html", 0) == 0);
+  CHECK(get("/core/rfb.js", cookie).rfind("200 text/javascript", 0) == 0);
+  CHECK(get("/core/rfb.js?token=" + token).rfind("200 text/javascript", 0) == 0);
+  CHECK(get("/../../etc/passwd", cookie).rfind("404", 0) == 0);
+  CHECK(get("/%2e%2e/%2e%2e/etc/passwd", cookie).rfind("404", 0) == 0);
+  CHECK(get("/nonexistent.js", cookie).rfind("404", 0) == 0);
+  // without the token nothing is served, not even what exists
+  CHECK(get("/vnc.html").rfind("403", 0) == 0);
+  CHECK(get("/core/rfb.js?token=" + std::string(32, '0')).rfind("403", 0) == 0);
 }
 
 }  // namespace qscope::serve
