@@ -25,6 +25,7 @@ struct TrainArgs {
   std::string run;
   bool resume = false;
   uint64_t dataset_seed = kDefaults.dataset_seed;
+  bool dataset_per_seed = false;  // study mode: each run's data set seed is its run seed
   int dataset_size = kDefaults.dataset_size;
   int horizon = kDefaults.horizon;
   double gamma = kDefaults.gamma;
@@ -127,12 +128,15 @@ void RunStudy(const TrainArgs& a) {
   study.shard = ParseShard("--shard", a.shard, a.quiet ? nullptr : PrintProgressLine);
   study.seeds = ParseIndexList("--seeds", a.seeds);
   study.config = ConfigFromArgs(a, 0);
+  study.dataset_per_seed = a.dataset_per_seed;
   for (const auto& r : experiment::TrainStudy(study, OptionsFromArgs(a)))
     std::printf("%s: %d/%d iterations complete\n", r.dir.c_str(), r.complete, r.iterations);
 }
 
 void RunTrain(const TrainArgs& a) {
   if (a.run.empty()) throw UsageError("--run is required");
+  if (a.dataset_per_seed && a.seeds.empty())
+    throw UsageError("--dataset-per-seed needs --seeds (a single run has --dataset-seed)");
   try {
     if (a.seeds.empty()) {
       RunSingle(a);
@@ -165,6 +169,8 @@ const CommandRegistrar kRegistrar("train", [](CLI::App& app) {
   cmd->add_option("--dataset-seed", a->dataset_seed, "Seed of the random-policy data set")
       ->check(NonNegativeInteger())
       ->capture_default_str();
+  cmd->add_flag("--dataset-per-seed", a->dataset_per_seed,
+                "With --seeds: each run collects its own data set, seeded with its run seed");
   cmd->add_option("--dataset-size", a->dataset_size, "Transitions in the data set")
       ->capture_default_str();
   cmd->add_option("--horizon", a->horizon, "K: rollout steps of the BSF targets")

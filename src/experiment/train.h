@@ -40,9 +40,10 @@ TrainResult TrainRun(const std::string& dir, const RunConfig* wanted, const Trai
 // A study: one run per seed in dir/seed_SSSS (SeedDirName) with `config` and that seed.
 struct StudyRequest {
   std::string dir;
-  RunConfig config;        // every setting but the seed
-  std::vector<int> seeds;  // task t trains seeds[t]
-  Shard shard;             // only this part's tasks (ShardTasks)
+  RunConfig config;               // every setting but the seed
+  std::vector<int> seeds;         // task t trains seeds[t]
+  Shard shard;                    // only this part's tasks (ShardTasks)
+  bool dataset_per_seed = false;  // each run's data set seed is its run seed (not config's)
 };
 
 // Trains the shard's runs (each as TrainRun, labelled "<algo> seed S") in lockstep: per round

@@ -28,6 +28,13 @@ std::vector<ClaimsStudy> ClaimsStudies() {
           {Algorithm::kBsfRealDyn, ModelVariant::kDelta64, "BSF-NFQ-real-dyn"}};
 }
 
+std::vector<ClaimsStudy> RealDynChecks() {
+  return {{Algorithm::kBsfRealDyn, ModelVariant::kDelta64,
+           "real-dyn, warm start (each fit from the previous net)", StudyVariant::kWarmStart},
+          {Algorithm::kBsfRealDyn, ModelVariant::kDelta64,
+           "real-dyn, own data set per seed (data seed = run seed)", StudyVariant::kOwnDataset}};
+}
+
 namespace {
 
 // Seeds of every bootstrap: one stream per statistic, fixed so reruns give the same bits.
@@ -120,9 +127,10 @@ struct RunRow {
 
 std::vector<RunRow> ReadStudy(const Profile& p, const std::string& out_dir, const ClaimsStudy& s) {
   std::vector<RunRow> rows;
-  const int seeds = ProfileSeeds(p, s.algorithm);
+  // the variants' studies have the profile's seeds; the default real-dyn study may have more
+  const int seeds = s.variant == StudyVariant::kDefault ? ProfileSeeds(p, s.algorithm) : p.seeds;
   for (int seed = 0; seed < seeds; ++seed) {
-    const std::string dir = SeedRunDir(out_dir, s.algorithm, seed, s.model);
+    const std::string dir = SeedRunDir(out_dir, s.algorithm, seed, s.model, s.variant);
     if (!RunDirectory::Exists(dir)) throw StoreError(dir + ": no run (train it first)");
     const RunDirectory run(dir);
     RunRow r;
@@ -520,7 +528,26 @@ void WriteSensitivity(const Profile& p, const experiment::SensitivityRequest& q,
 
 // ---- real-dyn share ----
 
-void WriteRealShare(const Profile& p, const StudyRows& real, std::ostringstream& md) {
+// The difference of mean share (check - default) with a two-sample bootstrap interval: each
+// resample redraws both studies' seeds, each study from its own.
+Interval ShareDifference(const Profile& p, const StudyRows& real, const StudyRows& check,
+                         uint64_t seed) {
+  std::vector<double> shares;
+  std::vector<int> group;
+  for (const RunRow& r : real.rows) shares.push_back(r.share), group.push_back(0);
+  for (const RunRow& r : check.rows) shares.push_back(r.share), group.push_back(1);
+  const auto difference = [&](std::span<const int> idx) {
+    double sum[2] = {0, 0};
+    int n[2] = {0, 0};
+    for (int i : idx) sum[group[i]] += shares[i], ++n[group[i]];
+    return sum[1] / std::max(1, n[1]) - sum[0] / std::max(1, n[0]);
+  };
+  return experiment::BootstrapInterval(static_cast<int>(shares.size()), difference,
+                                       p.bootstrap_resamples, seed, 0.95, group);
+}
+
+void WriteRealShare(const Profile& p, const StudyRows& real, const std::vector<StudyRows>& checks,
+                    std::ostringstream& md) {
   md << "\n## Claim 4: BSF-NFQ-real-dyn has 28 % successful iterations on average\n\n";
   md << "> Paper (sec. 4): BSF-NFQ-real-dyn \"is successful in only 28 % of the iterations on "
         "average\" (no spread given).\n\n";
@@ -544,9 +571,30 @@ void WriteRealShare(const Profile& p, const StudyRows& real, std::ostringstream&
      << " (the paper's is 1000) and gamma = 0.99, no warm start (a new "
         "Glorot-uniform net each iteration, Keras' default initialiser), one data set of "
      << p.dataset_size
-     << " random-policy transitions shared by every seed. Warm start and the data set seed "
-        "are two choices the paper leaves open that could move the share; neither is tested "
-        "here.\n";
+     << " random-policy transitions shared by every seed. Warm start and the data set are "
+        "two choices the paper leaves open that could move the share; each is measured below "
+        "as a real-dyn study of its own (same sizes, "
+     << p.seeds
+     << " seeds), against the default study (difference of the means with a two-sample "
+        "bootstrap 95 % interval; it changes the share when the interval excludes 0).\n\n";
+  md << "| real-dyn study | seeds | share per seed | mean [95 % CI] | difference to the default "
+        "[95 % CI] | changes the share |\n|---|---|---|---|---|---|\n";
+  const auto per_seed = [](const StudyRows& s) {
+    std::string out;
+    for (const RunRow& r : s.rows)
+      out += (out.empty() ? "" : ", ") + Printf("%.0f%%", 100 * r.share);
+    return out;
+  };
+  md << "| default (a new net each iteration, one data set) | " << real.rows.size() << " | "
+     << per_seed(real) << " | " << PctInterval(real.share) << " | - | - |\n";
+  uint64_t k = 0;
+  for (const StudyRows& c : checks) {
+    const Interval d = ShareDifference(p, real, c, BootSeed(11, k++));
+    md << "| " << c.study.title << " | " << c.rows.size() << " | " << per_seed(c) << " | "
+       << PctInterval(c.share) << " | "
+       << Printf("%+.1f pp [%+.1f, %+.1f]", 100 * d.estimate, 100 * d.lo, 100 * d.hi) << " | "
+       << (d.lo > 0 || d.hi < 0 ? "yes" : "no") << " |\n";
+  }
 }
 
 }  // namespace
@@ -589,7 +637,15 @@ ClaimsReport BuildClaimsReport(const Profile& p, const std::string& out_dir) {
   WriteSensitivity(p, q, records, md, &sens);
   report.figures.push_back(sens);
 
-  WriteRealShare(p, studies.back(), md);
+  std::vector<StudyRows> checks;
+  for (const ClaimsStudy& s : RealDynChecks()) {
+    StudyRows sr{s, ReadStudy(p, out_dir, s), {}};
+    std::vector<double> shares;
+    for (const RunRow& r : sr.rows) shares.push_back(r.share);
+    sr.share = experiment::BootstrapMean(shares, p.bootstrap_resamples, BootSeed(7, k++));
+    checks.push_back(sr);
+  }
+  WriteRealShare(p, studies.back(), checks, md);
   md << "\nCommand: `qscope reproduce --profile " << p.name
      << " --out DIR` (stages: train-*, "
         "retrain, model-error, sensitivity, figures, results; `--only STAGE` runs one, every "

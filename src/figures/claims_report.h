@@ -27,8 +27,11 @@ struct ClaimsStudy {
   Algorithm algorithm;
   ModelVariant model;
   std::string title;  // "BSF-NFQ (paper model)"
+  StudyVariant variant = StudyVariant::kDefault;
 };
 std::vector<ClaimsStudy> ClaimsStudies();
+// Claim 4's checks: real-dyn studies varying a choice the paper leaves open.
+std::vector<ClaimsStudy> RealDynChecks();
 
 // ---- the stages ----
 

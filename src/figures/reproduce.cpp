@@ -175,6 +175,18 @@ std::vector<Stage> ProfileStages(const Profile& p) {
       bsf_studies.push_back(name);
     }
   }
+  if (p.claims) {  // claim 4's checks of what the paper leaves open
+    for (StudyVariant v : {StudyVariant::kWarmStart, StudyVariant::kOwnDataset}) {
+      stages.push_back({"train-" + StudyName(Algorithm::kBsfRealDyn, ModelVariant::kDelta64, v),
+                        StageKind::kTrain,
+                        Algorithm::kBsfRealDyn,
+                        ModelVariant::kDelta64,
+                        p.seeds,
+                        {},
+                        false,
+                        v});
+    }
+  }
   const int retrains = static_cast<int>(ProfileRetrainIterations(p).size()) * p.retrain_seeds;
   const std::string real = TrainStageName(Algorithm::kBsfRealDyn);
   const ModelVariant d64 = ModelVariant::kDelta64;
@@ -205,8 +217,10 @@ std::vector<Stage> ProfileStages(const Profile& p) {
   return stages;
 }
 
-RunConfig ProfileRunConfig(const Profile& p, Algorithm algorithm, ModelVariant model) {
+RunConfig ProfileRunConfig(const Profile& p, Algorithm algorithm, ModelVariant model,
+                           StudyVariant variant) {
   RunConfig c;
+  c.warm_start = variant == StudyVariant::kWarmStart;
   c.algorithm = algorithm;
   c.model = model;
   c.iterations = p.iterations;
@@ -230,17 +244,23 @@ int ProfileSeeds(const Profile& p, Algorithm a) {
   return a == Algorithm::kBsfRealDyn && p.claims ? std::max(p.seeds, p.claims_real_seeds) : p.seeds;
 }
 
-std::string StudyName(Algorithm a, ModelVariant model) {
-  if (a != Algorithm::kBsf || model == ModelVariant::kDelta64) return AlgorithmName(a);
-  return std::string(AlgorithmName(a)) + "-" + ModelVariantName(model);
+std::string StudyName(Algorithm a, ModelVariant model, StudyVariant variant) {
+  std::string name = AlgorithmName(a);
+  if (a == Algorithm::kBsf && model != ModelVariant::kDelta64)
+    name += std::string("-") + ModelVariantName(model);
+  if (variant == StudyVariant::kWarmStart) name += "-warm-start";
+  if (variant == StudyVariant::kOwnDataset) name += "-own-dataset";
+  return name;
 }
 
-std::string StudyDir(const std::string& out_dir, Algorithm a, ModelVariant model) {
-  return out_dir + "/runs/" + StudyName(a, model);
+std::string StudyDir(const std::string& out_dir, Algorithm a, ModelVariant model,
+                     StudyVariant variant) {
+  return out_dir + "/runs/" + StudyName(a, model, variant);
 }
 
-std::string SeedRunDir(const std::string& out_dir, Algorithm a, int seed, ModelVariant model) {
-  return StudyDir(out_dir, a, model) + "/" + SeedDirName(seed);
+std::string SeedRunDir(const std::string& out_dir, Algorithm a, int seed, ModelVariant model,
+                       StudyVariant variant) {
+  return StudyDir(out_dir, a, model, variant) + "/" + SeedDirName(seed);
 }
 
 namespace {
@@ -274,8 +294,9 @@ void TrainStages(const Pipeline& ctx, const std::vector<Stage>& train_stages) {
   std::vector<experiment::StudyRequest> studies;
   for (const Stage& stage : train_stages) {
     experiment::StudyRequest study;
-    study.dir = StudyDir(ctx.options.out_dir, stage.algorithm, stage.model);
-    study.config = ProfileRunConfig(ctx.profile, stage.algorithm, stage.model);
+    study.dir = StudyDir(ctx.options.out_dir, stage.algorithm, stage.model, stage.variant);
+    study.config = ProfileRunConfig(ctx.profile, stage.algorithm, stage.model, stage.variant);
+    study.dataset_per_seed = stage.variant == StudyVariant::kOwnDataset;
     for (int seed = 0; seed < stage.tasks; ++seed) study.seeds.push_back(seed);
     ctx.Log("train " + study.dir + ": " + std::to_string(ctx.profile.iterations) +
             " iterations x " + std::to_string(stage.tasks) + " seed(s)");

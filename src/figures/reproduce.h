@@ -68,6 +68,14 @@ enum class StageKind {
   kSensitivity,  // claims: retraining under other stopping settings (DIR/claims/sensitivity)
 };
 
+// A study's variation of its algorithm's runs. The claims check two choices the paper leaves
+// open with real-dyn studies of their own: warm starts, and a data set per seed.
+enum class StudyVariant {
+  kDefault,     // a new net each iteration; one data set (seed 0) for every seed
+  kWarmStart,   // each fit starts from the previous iteration's net
+  kOwnDataset,  // each run collects its own data set, seeded with its run seed
+};
+
 // One stage of a profile, as data: `reproduce` runs the stages in this order, and a cluster plan
 // (reproduce_plan.h) makes a job of each, or a job array and a merge of a stage with tasks > 1,
 // chained by `needs`.
@@ -79,25 +87,31 @@ struct Stage {
   int tasks = 1;  // independent tasks a shard can take (train: seeds; retrain: iterations x seeds)
   std::vector<std::string> needs;  // stages whose output it reads
   bool light = false;  // seconds of work: a plan runs it in its closing job, not a job of its own
+  StudyVariant variant = StudyVariant::kDefault;  // kTrain: its study's variation
 };
 
 // The stages of `p`, in order; every stage's needs come before it.
 std::vector<Stage> ProfileStages(const Profile& p);
 // The run settings of an algorithm's runs in `p` (seed 0; a study sets each run's seed).
 RunConfig ProfileRunConfig(const Profile& p, Algorithm algorithm,
-                           ModelVariant model = ModelVariant::kDelta64);
+                           ModelVariant model = ModelVariant::kDelta64,
+                           StudyVariant variant = StudyVariant::kDefault);
 // Training seeds of an algorithm's study in `p` (real-dyn: claims_real_seeds when larger).
 int ProfileSeeds(const Profile& p, Algorithm algorithm);
 // The iterations of the real-dyn run that the retrain stage refits.
 std::vector<int> ProfileRetrainIterations(const Profile& p);
 // DIR/runs/<algo> and DIR/runs/<algo>/seed_SSSS.
-// A BSF-NFQ study with another model than delta64 is DIR/runs/bsf-<model>.
+// A BSF-NFQ study with another model than delta64 is DIR/runs/bsf-<model>; a variant's study
+// DIR/runs/<algo>-warm-start or <algo>-own-dataset.
 std::string StudyDir(const std::string& out_dir, Algorithm algorithm,
-                     ModelVariant model = ModelVariant::kDelta64);
+                     ModelVariant model = ModelVariant::kDelta64,
+                     StudyVariant variant = StudyVariant::kDefault);
 std::string SeedRunDir(const std::string& out_dir, Algorithm algorithm, int seed,
-                       ModelVariant model = ModelVariant::kDelta64);
-// "bsf", "bsf-paper", ...: the study's directory name under DIR/runs.
-std::string StudyName(Algorithm algorithm, ModelVariant model = ModelVariant::kDelta64);
+                       ModelVariant model = ModelVariant::kDelta64,
+                       StudyVariant variant = StudyVariant::kDefault);
+// "bsf", "bsf-paper", "bsf-real-warm-start", ...: the study's directory name under DIR/runs.
+std::string StudyName(Algorithm algorithm, ModelVariant model = ModelVariant::kDelta64,
+                      StudyVariant variant = StudyVariant::kDefault);
 
 struct ReproduceOptions {
   Profile profile;

@@ -116,7 +116,7 @@ std::string PartDirs(const std::string& stage, int n) {
 
 // `qscope train` with every setting of `c` a flag; refuses settings no flag carries, so that the
 // runs equal the ones `reproduce` makes (whose closing job checks run.json against the profile).
-std::string TrainFlags(const RunConfig& c, int seeds) {
+std::string TrainFlags(const RunConfig& c, int seeds, bool dataset_per_seed) {
   RunConfig expressible;
   expressible.algorithm = c.algorithm;
   expressible.iterations = c.iterations;
@@ -139,13 +139,14 @@ std::string TrainFlags(const RunConfig& c, int seeds) {
                                 ? std::string(" --model ") + ModelVariantName(c.model)
                                 : "";
   return std::string("--algo ") + AlgorithmName(c.algorithm) + model + " --iterations " +
-         Str(c.iterations) + " --seeds " + IndexRange(seeds) + " --dataset-seed " +
-         std::to_string(c.dataset_seed) + " --dataset-size " + Str(c.dataset_size) + " --horizon " +
-         Str(c.horizon) + " --gamma " + ShortestDouble(c.gamma) +
-         (c.warm_start ? " --warm-start" : "") + " --hidden " + Str(c.fit.hidden) +
-         " --max-epochs " + Str(c.fit.max_epochs) + " --patience " + Str(c.fit.patience) +
-         " --eval-episodes " + Str(c.eval_episodes) + " --eval-max-steps " + Str(c.eval_max_steps) +
-         " --eval-seed " + std::to_string(c.eval_seed);
+         Str(c.iterations) + " --seeds " + IndexRange(seeds) +
+         (dataset_per_seed ? std::string(" --dataset-per-seed")
+                           : " --dataset-seed " + std::to_string(c.dataset_seed)) +
+         " --dataset-size " + Str(c.dataset_size) + " --horizon " + Str(c.horizon) + " --gamma " +
+         ShortestDouble(c.gamma) + (c.warm_start ? " --warm-start" : "") + " --hidden " +
+         Str(c.fit.hidden) + " --max-epochs " + Str(c.fit.max_epochs) + " --patience " +
+         Str(c.fit.patience) + " --eval-episodes " + Str(c.eval_episodes) + " --eval-max-steps " +
+         Str(c.eval_max_steps) + " --eval-seed " + std::to_string(c.eval_seed);
 }
 
 std::string ReproduceCommand(const Profile& p, const std::string& only) {
@@ -170,15 +171,16 @@ int TaskOfSeed(int seed, int n) { return seed % n; }
 
 void AddTrainJobs(const SlurmPlanOptions& o, const Stage& stage, StageJobs* plan) {
   const int n = std::min(stage.tasks, o.array_size);
-  const RunConfig config = ProfileRunConfig(o.profile, stage.algorithm, stage.model);
-  const std::string study = StudyName(stage.algorithm, stage.model);
+  const RunConfig config = ProfileRunConfig(o.profile, stage.algorithm, stage.model, stage.variant);
+  const std::string study = StudyName(stage.algorithm, stage.model, stage.variant);
   PlanJob train{stage.name,
                 study + ": " + Str(stage.tasks) + " seed(s) x " + Str(config.iterations) +
                     " iterations in " + Str(n) + " task(s), each into its own part",
                 n,
                 {},
                 {"part=" + PartDir(stage.name, n, "${SLURM_ARRAY_TASK_ID}"),
-                 "\"$QSCOPE\" train " + TrainFlags(config, stage.tasks) +
+                 "\"$QSCOPE\" train " +
+                     TrainFlags(config, stage.tasks, stage.variant == StudyVariant::kOwnDataset) +
                      " --shard auto --resume --threads \"$THREADS\" --run \"$part\""}};
   PlanJob merge{"merge-" + stage.name,
                 "joins the parts of " + stage.name + " into DIR/runs/" + study,
@@ -196,7 +198,7 @@ void AddRetrainJobs(const SlurmPlanOptions& o, const Stage& stage, const std::ve
                     StageJobs* plan) {
   const auto train = std::find_if(all.begin(), all.end(), [&](const Stage& s) {
     return s.kind == StageKind::kTrain && s.algorithm == stage.algorithm &&
-           s.model == ModelVariant::kDelta64;
+           s.model == ModelVariant::kDelta64 && s.variant == StudyVariant::kDefault;
   });
   if (train == all.end()) throw std::logic_error("retrain stage without its training stage");
   const int train_n = std::min(train->tasks, o.array_size);

@@ -35,6 +35,13 @@ TEST_CASE("reproduce --profile claims-tiny measures every claim, resumably", "[f
   const std::string reward_model =
       qscope::ReadFile(dir.File("runs/bsf-delta64-reward/seed_0000/model/model.json"));
   CHECK(reward_model.find("\"variant\": \"delta64-reward\"") != std::string::npos);
+  // claim 4's checks: warm-started runs, and runs each on its own data set
+  CHECK(qscope::ReadFile(dir.File("runs/bsf-real-warm-start/seed_0001/run.json"))
+            .find("\"warm_start\": true") != std::string::npos);
+  CHECK(qscope::ReadFile(dir.File("runs/bsf-real-own-dataset/seed_0001/run.json"))
+            .find("\"dataset_seed\": 1,") != std::string::npos);
+  CHECK(qscope::ReadFile(dir.File("runs/bsf-real-own-dataset/seed_0001/dataset/states.npy")) !=
+        qscope::ReadFile(dir.File("runs/bsf-real/seed_0001/dataset/states.npy")));
   // 3 BSF studies x 2 seeds of model errors; 2 iterations x 6 settings x 2 seeds refitted
   CHECK(CountFiles(dir.File("claims/model_error"), ".json") == 6);
   CHECK(CountFiles(dir.File("claims/sensitivity"), ".json") == 24);
@@ -45,6 +52,10 @@ TEST_CASE("reproduce --profile claims-tiny measures every claim, resumably", "[f
   CHECK(results.find("| best validation loss | mean return |") != std::string::npos);
   CHECK(results.find("| 10 | 200 |") != std::string::npos);  // patience 10, cap 200 rows
   CHECK(results.find("Verdict:") != std::string::npos);
+  CHECK(results.find("| real-dyn, warm start (each fit from the previous net) | 2 |") !=
+        std::string::npos);
+  CHECK(results.find("| real-dyn, own data set per seed (data seed = run seed) | 2 |") !=
+        std::string::npos);
   for (const char* f : {"claims_robustness", "claims_correlation", "claims_sensitivity"}) {
     CHECK(std::filesystem::file_size(dir.File(std::string("figures/") + f + ".png")) > 1000);
     CHECK(std::filesystem::file_size(dir.File(std::string("figures/") + f + ".svg")) > 1000);
