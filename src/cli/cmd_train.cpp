@@ -25,7 +25,7 @@ struct TrainArgs {
   std::string run;
   bool resume = false;
   uint64_t dataset_seed = kDefaults.dataset_seed;
-  bool dataset_per_seed = false;  // study mode: each run's data set seed is its run seed
+  bool dataset_per_seed = false;  // study mode: each run its own data set (seed + 1)
   int dataset_size = kDefaults.dataset_size;
   int horizon = kDefaults.horizon;
   double gamma = kDefaults.gamma;
@@ -170,7 +170,7 @@ const CommandRegistrar kRegistrar("train", [](CLI::App& app) {
       ->check(NonNegativeInteger())
       ->capture_default_str();
   cmd->add_flag("--dataset-per-seed", a->dataset_per_seed,
-                "With --seeds: each run collects its own data set, seeded with its run seed");
+                "With --seeds: each run collects its own data set, seeded with its run seed + 1");
   cmd->add_option("--dataset-size", a->dataset_size, "Transitions in the data set")
       ->capture_default_str();
   cmd->add_option("--horizon", a->horizon, "K: rollout steps of the BSF targets")

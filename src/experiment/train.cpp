@@ -273,7 +273,7 @@ std::vector<std::vector<TrainResult>> TrainStudies(const std::vector<StudyReques
     for (int t : ShardTasks(static_cast<int>(requests[q].seeds.size()), requests[q].shard)) {
       configs.push_back(requests[q].config);
       configs.back().seed = static_cast<uint64_t>(requests[q].seeds[t]);
-      if (requests[q].dataset_per_seed) configs.back().dataset_seed = configs.back().seed;
+      if (requests[q].dataset_per_seed) configs.back().dataset_seed = configs.back().seed + 1;
       owner.push_back(q);
     }
   }

@@ -40,10 +40,12 @@ TrainResult TrainRun(const std::string& dir, const RunConfig* wanted, const Trai
 // A study: one run per seed in dir/seed_SSSS (SeedDirName) with `config` and that seed.
 struct StudyRequest {
   std::string dir;
-  RunConfig config;               // every setting but the seed
-  std::vector<int> seeds;         // task t trains seeds[t]
-  Shard shard;                    // only this part's tasks (ShardTasks)
-  bool dataset_per_seed = false;  // each run's data set seed is its run seed (not config's)
+  RunConfig config;        // every setting but the seed
+  std::vector<int> seeds;  // task t trains seeds[t]
+  Shard shard;             // only this part's tasks (ShardTasks)
+  // each run collects its own data set, seeded with its run seed + 1 (so none is seed 0's, the
+  // data set of a default study)
+  bool dataset_per_seed = false;
 };
 
 // Trains the shard's runs (each as TrainRun, labelled "<algo> seed S") in lockstep: per round

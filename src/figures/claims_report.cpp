@@ -32,7 +32,7 @@ std::vector<ClaimsStudy> RealDynChecks() {
   return {{Algorithm::kBsfRealDyn, ModelVariant::kDelta64,
            "real-dyn, warm start (each fit from the previous net)", StudyVariant::kWarmStart},
           {Algorithm::kBsfRealDyn, ModelVariant::kDelta64,
-           "real-dyn, own data set per seed (data seed = run seed)", StudyVariant::kOwnDataset}};
+           "real-dyn, own data set per seed (data seed = run seed + 1)", StudyVariant::kOwnDataset}};
 }
 
 namespace {

@@ -73,7 +73,7 @@ enum class StageKind {
 enum class StudyVariant {
   kDefault,     // a new net each iteration; one data set (seed 0) for every seed
   kWarmStart,   // each fit starts from the previous iteration's net
-  kOwnDataset,  // each run collects its own data set, seeded with its run seed
+  kOwnDataset,  // each run its own data set, seeded with its run seed + 1
 };
 
 // One stage of a profile, as data: `reproduce` runs the stages in this order, and a cluster plan

@@ -39,7 +39,7 @@ TEST_CASE("reproduce --profile claims-tiny measures every claim, resumably", "[f
   CHECK(qscope::ReadFile(dir.File("runs/bsf-real-warm-start/seed_0001/run.json"))
             .find("\"warm_start\": true") != std::string::npos);
   CHECK(qscope::ReadFile(dir.File("runs/bsf-real-own-dataset/seed_0001/run.json"))
-            .find("\"dataset_seed\": 1,") != std::string::npos);
+            .find("\"dataset_seed\": 2,") != std::string::npos);
   CHECK(qscope::ReadFile(dir.File("runs/bsf-real-own-dataset/seed_0001/dataset/states.npy")) !=
         qscope::ReadFile(dir.File("runs/bsf-real/seed_0001/dataset/states.npy")));
   // 3 BSF studies x 2 seeds of model errors; 2 iterations x 6 settings x 2 seeds refitted
@@ -54,7 +54,7 @@ TEST_CASE("reproduce --profile claims-tiny measures every claim, resumably", "[f
   CHECK(results.find("Verdict:") != std::string::npos);
   CHECK(results.find("| real-dyn, warm start (each fit from the previous net) | 2 |") !=
         std::string::npos);
-  CHECK(results.find("| real-dyn, own data set per seed (data seed = run seed) | 2 |") !=
+  CHECK(results.find("| real-dyn, own data set per seed (data seed = run seed + 1) | 2 |") !=
         std::string::npos);
   for (const char* f : {"claims_robustness", "claims_correlation", "claims_sensitivity"}) {
     CHECK(std::filesystem::file_size(dir.File(std::string("figures/") + f + ".png")) > 1000);
