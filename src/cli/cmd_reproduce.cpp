@@ -23,7 +23,7 @@ struct ReproduceArgs {
   double figure_width_in = 0;  // 0: the paper's text width
   int figure_dpi = 0;          // 0: 300
   std::string only;            // comma-separated stage names
-  std::string shard;           // K/N or auto: the sensitivity stage's part
+  std::string shard;           // K/N or auto: the sensitivity or model-error stage's part
   // --plan slurm
   std::string plan;
   std::string qscope;  // empty = this binary
@@ -102,8 +102,10 @@ void RunReproduce(const ReproduceArgs& a) {
     o.only.push_back(name);
   }
   if (!a.shard.empty()) {
-    if (o.only != std::vector<std::string>{"sensitivity"})
-      throw UsageError("--shard", a.shard, "needs --only sensitivity (the one sharded stage)");
+    if (o.only != std::vector<std::string>{"sensitivity"} &&
+        o.only != std::vector<std::string>{"model-error"})
+      throw UsageError("--shard", a.shard,
+                       "needs --only sensitivity or --only model-error (the sharded stages)");
     o.shard = ParseShard("--shard", a.shard, PrintProgressLine);
   }
   o.out_dir = a.out;
@@ -144,8 +146,8 @@ const CommandRegistrar kRegistrar("reproduce", [](CLI::App& app) {
                   "train-bsf-delta64-reward, model-error, sensitivity); the others' output must "
                   "be there");
   cmd->add_option("--shard", a->shard,
-                  "With --only sensitivity: run only the K-th of N parts (K/N, or auto: from "
-                  "Slurm's array task); parts may share --out");
+                  "With --only sensitivity or model-error: run only the K-th of N parts (K/N, "
+                  "or auto: from Slurm's array task); parts may share --out");
   cmd->add_option("--plan", a->plan,
                   "slurm: write DIR/slurm/ (batch scripts of every stage, submit.sh) instead of "
                   "computing");

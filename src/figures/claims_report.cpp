@@ -29,10 +29,11 @@ std::vector<ClaimsStudy> ClaimsStudies() {
 }
 
 std::vector<ClaimsStudy> RealDynChecks() {
-  return {{Algorithm::kBsfRealDyn, ModelVariant::kDelta64,
-           "real-dyn, warm start (each fit from the previous net)", StudyVariant::kWarmStart},
-          {Algorithm::kBsfRealDyn, ModelVariant::kDelta64,
-           "real-dyn, own data set per seed (data seed = run seed + 1)", StudyVariant::kOwnDataset}};
+  return {
+      {Algorithm::kBsfRealDyn, ModelVariant::kDelta64,
+       "real-dyn, warm start (each fit from the previous net)", StudyVariant::kWarmStart},
+      {Algorithm::kBsfRealDyn, ModelVariant::kDelta64,
+       "real-dyn, own data set per seed (data seed = run seed + 1)", StudyVariant::kOwnDataset}};
 }
 
 namespace {
@@ -59,19 +60,30 @@ std::string NumInterval(const Interval& i, const char* fmt = "%.3f") {
 
 // ---- the stages ----
 
+namespace {
+std::vector<ClaimsStudy> BsfStudies() {
+  std::vector<ClaimsStudy> out;
+  for (const ClaimsStudy& s : ClaimsStudies())
+    if (s.algorithm == Algorithm::kBsf) out.push_back(s);
+  return out;
+}
+}  // namespace
+
+int ModelErrorTasks(const Profile& p) { return static_cast<int>(BsfStudies().size()) * p.seeds; }
+
 void ModelErrorStage(const Profile& p, const std::string& out_dir,
-                     const experiment::JobControl& control) {
-  for (const ClaimsStudy& s : ClaimsStudies()) {
-    if (s.algorithm != Algorithm::kBsf) continue;
-    for (int seed = 0; seed < p.seeds; ++seed) {
-      const std::string dir = SeedRunDir(out_dir, s.algorithm, seed, s.model);
-      if (!RunDirectory::Exists(dir)) throw StoreError(dir + ": no run (train it first)");
-      const RunDirectory run(dir);
-      const std::string file = ModelErrorFile(out_dir, s, seed);
-      MakeDirectories(file.substr(0, file.rfind('/')));
-      experiment::MeasureModelErrors(
-          run, experiment::ModelErrorIterations(run, p.model_error_every), file, control);
-    }
+                     const experiment::JobControl& control, const experiment::Shard& shard) {
+  const std::vector<ClaimsStudy> studies = BsfStudies();
+  for (int task : experiment::ShardTasks(ModelErrorTasks(p), shard)) {
+    const ClaimsStudy& s = studies[task / p.seeds];
+    const int seed = task % p.seeds;
+    const std::string dir = SeedRunDir(out_dir, s.algorithm, seed, s.model);
+    if (!RunDirectory::Exists(dir)) throw StoreError(dir + ": no run (train it first)");
+    const RunDirectory run(dir);
+    const std::string file = ModelErrorFile(out_dir, s, seed);
+    MakeDirectories(file.substr(0, file.rfind('/')));
+    experiment::MeasureModelErrors(run, experiment::ModelErrorIterations(run, p.model_error_every),
+                                   file, control);
   }
 }
 

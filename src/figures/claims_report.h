@@ -36,9 +36,11 @@ std::vector<ClaimsStudy> RealDynChecks();
 // ---- the stages ----
 
 // K-step model errors of every BSF-NFQ study's runs (every model_error_every-th iteration)
-// into DIR/claims/model_error/<study>/seed_SSSS.json; resumes.
+// into DIR/claims/model_error/<study>/seed_SSSS.json; resumes. A task is one run (studies x
+// seeds, ModelErrorTasks); only `shard`'s tasks, each writing its own file, so parts can share DIR.
+int ModelErrorTasks(const Profile& p);
 void ModelErrorStage(const Profile& p, const std::string& out_dir,
-                     const experiment::JobControl& control);
+                     const experiment::JobControl& control, const experiment::Shard& shard = {});
 // The sensitivity stage's iterations of a real-dyn run: the Fig. 3 pair (a successful
 // iteration and the collapse after it), then iterations at a third and two thirds of the run.
 std::vector<int> SensitivityIterations(const Profile& p, const IterationSeries& real);

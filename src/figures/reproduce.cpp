@@ -195,8 +195,8 @@ std::vector<Stage> ProfileStages(const Profile& p) {
   // the slices read only the real-dyn run: on a cluster they run beside the retraining
   stages.push_back({"slices", StageKind::kSlices, Algorithm::kBsfRealDyn, d64, 1, {real}, false});
   if (p.claims) {
-    stages.push_back(
-        {"model-error", StageKind::kModelError, Algorithm::kBsf, d64, 1, bsf_studies, false});
+    stages.push_back({"model-error", StageKind::kModelError, Algorithm::kBsf, d64,
+                      ModelErrorTasks(p), bsf_studies, false});
     const int sensitivity =
         p.sensitivity_iterations *
         static_cast<int>(p.sensitivity_patience.size() * p.sensitivity_caps.size()) *
@@ -760,7 +760,8 @@ std::vector<std::string> Reproduce(const ReproduceOptions& options) {
       case StageKind::kModelError:
         if (!options.figures_only) {
           ctx.Log("model error of every BSF-NFQ run");
-          ModelErrorStage(options.profile, options.out_dir, {options.threads, options.log});
+          ModelErrorStage(options.profile, options.out_dir, {options.threads, options.log},
+                          options.shard);
         }
         break;
       case StageKind::kSensitivity:

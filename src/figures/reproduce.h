@@ -119,10 +119,10 @@ struct ReproduceOptions {
   int threads = 0;                // 0 = all cores; results do not depend on it
   bool figures_only = false;      // skip training/retraining; use what DIR holds
   std::vector<std::string> only;  // names of the stages to run (ProfileStages); empty = all
-  experiment::Shard shard;        // the sensitivity stage's part (the other stages ignore it)
-  double figure_width_in = 0;     // figures' width in inches; 0: the paper's text width
-  int figure_dpi = 0;             // PNG resolution; 0: 300
-  experiment::ProgressLog log;    // progress lines of every stage; empty = quiet
+  experiment::Shard shard;     // the sensitivity or model-error stage's part (the others ignore it)
+  double figure_width_in = 0;  // figures' width in inches; 0: the paper's text width
+  int figure_dpi = 0;          // PNG resolution; 0: 300
+  experiment::ProgressLog log;  // progress lines of every stage; empty = quiet
 };
 
 // Runs the pipeline's stages (all, or options.only; a stage run alone needs its `needs` on

@@ -255,6 +255,7 @@ std::vector<PlanJob> PlanJobs(const SlurmPlanOptions& o) {
       case StageKind::kRetrain:
         AddRetrainJobs(o, stage, stages, &plan);
         continue;
+      case StageKind::kModelError:
       case StageKind::kSensitivity: {
         // every task writes its own record files under OUT/claims: no parts, no merge
         PlanJob job{stage.name,
@@ -273,7 +274,6 @@ std::vector<PlanJob> PlanJobs(const SlurmPlanOptions& o) {
         continue;
       }
       case StageKind::kSlices:
-      case StageKind::kModelError:
       case StageKind::kFigures:
       case StageKind::kResults:
         break;

@@ -67,25 +67,31 @@ TEST_CASE("reproduce --profile claims-tiny measures every claim, resumably", "[f
   CHECK(Claims(qscope::ReadFile(dir.File("results.md"))) == Claims(results));
 }
 
-TEST_CASE("the sensitivity stage in shards writes the same records as one job",
+TEST_CASE("the sensitivity and model-error stages in shards write the same records as one job",
           "[figures][claims]") {
   TempDir one, two;
   REQUIRE(RunQscope("reproduce --profile claims-tiny --threads 1 --out " + one.path()).exit_code ==
           0);
   const std::string base = "reproduce --profile claims-tiny --threads 1 --out " + two.path();
-  REQUIRE(RunQscope(base + " --only train-bsf-real").exit_code == 0);
-  for (const char* part : {"1/2", "2/2"}) {
-    const auto r = RunQscope(base + " --only sensitivity --shard " + std::string(part));
-    INFO(r.output);
-    REQUIRE(r.exit_code == 0);
+  REQUIRE(RunQscope(base + " --only train-bsf-real,train-bsf,train-bsf-paper,"
+                           "train-bsf-delta64-reward")
+              .exit_code == 0);
+  for (const char* stage : {"sensitivity", "model-error"}) {
+    for (const char* part : {"1/2", "2/2"}) {
+      const auto r = RunQscope(base + " --only " + stage + " --shard " + part);
+      INFO(r.output);
+      REQUIRE(r.exit_code == 0);
+    }
   }
   CHECK(CountFiles(two.File("claims/sensitivity"), ".json") == 24);
-  for (const auto& e :
-       std::filesystem::recursive_directory_iterator(one.File("claims/sensitivity"))) {
-    if (!e.is_regular_file()) continue;
-    const std::string rel = std::filesystem::relative(e.path(), one.path()).string();
-    CHECK(qscope::ReadFile(e.path().string()) == qscope::ReadFile(two.File(rel)));
+  CHECK(CountFiles(two.File("claims/model_error"), ".json") == 6);
+  for (const char* records : {"claims/sensitivity", "claims/model_error"}) {
+    for (const auto& e : std::filesystem::recursive_directory_iterator(one.File(records))) {
+      if (!e.is_regular_file()) continue;
+      const std::string rel = std::filesystem::relative(e.path(), one.path()).string();
+      CHECK(qscope::ReadFile(e.path().string()) == qscope::ReadFile(two.File(rel)));
+    }
   }
-  // --shard belongs to the sensitivity stage alone
+  // --shard belongs to the sensitivity and model-error stages alone
   CHECK(RunQscope(base + " --only results --shard 1/2").exit_code == 2);
 }
