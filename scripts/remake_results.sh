@@ -2,22 +2,26 @@
 # Re-make the results committed in the repo from the current code, with the documented commands:
 # the bundled run (assets/default_run), the paper profile's figures and results
 # (screenshots/fig*, screenshots/results_paper.md), the learning acceptance copies
-# (results/learning), the scene screenshots and the remote-display screenshots.
+# (results/learning), the claims profile's figures and results (screenshots/claims_*,
+# screenshots/results_claims.md), the scene screenshots and the remote-display screenshots.
 # Usage: scripts/remake_results.sh QSCOPE PAPER_OUT [ACCEPT_DIR] [--only PARTS]
 #   QSCOPE     the qscope binary (e.g. build/qscope)
 #   PAPER_OUT  the --out of a finished `qscope reproduce --profile paper` (made if missing: hours)
 #   ACCEPT_DIR directory with the acceptance runs nfq/, bsf/, bsf-real/ (each `train --seeds 0-4`);
 #              made if missing (seeds 0-2 copied from the paper profile's runs, 3-4 trained)
-#   PARTS      comma list of: default_run, paper, learning, scenes, remote (default: all)
+#   PARTS      comma list of: default_run, paper, learning, claims, scenes, remote (default: all)
+# CLAIMS_OUT (environment; default PAPER_OUT-claims): the --out of `reproduce --profile claims`.
+#   Made if missing: its nfq/bsf/bsf-real seeds 0-2, retraining and slices are the paper
+#   profile's (the same settings give the same bits), the rest is computed (hours of CPU).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[[ $# -ge 2 ]] || { sed -n 2,12p "$0" >&2; exit 2; }
+[[ $# -ge 2 ]] || { sed -n 2,16p "$0" >&2; exit 2; }
 QSCOPE=$(realpath "$1")
 PAPER=$2
 shift 2
 ACCEPT=""
 if [[ $# -ge 1 && $1 != --only ]]; then ACCEPT=$1; shift; fi
-PARTS=default_run,paper,learning,scenes,remote
+PARTS=default_run,paper,learning,claims,scenes,remote
 if [[ $# -ge 2 && $1 == --only ]]; then PARTS=$2; fi
 want() { [[ ",$PARTS," == *",$1,"* ]]; }
 step() { printf '\n== %s\n' "$*"; }
@@ -56,6 +60,22 @@ if want learning; then
     done
   done
   cp "$PAPER/runs/bsf-real/seed_0000/retrain.csv" results/learning/bsf-real/seed_0000_retrain.csv
+fi
+
+if want claims; then
+  CLAIMS=${CLAIMS_OUT:-$PAPER-claims}
+  step "claims profile ($CLAIMS) -> screenshots/claims_*, screenshots/results_claims.md"
+  if [[ ! -d $CLAIMS/runs ]]; then
+    for algo in nfq bsf bsf-real; do
+      mkdir -p "$CLAIMS/runs/$algo"
+      cp -a "$PAPER"/runs/$algo/seed_000[0-2] "$CLAIMS/runs/$algo/"
+    done
+    cp -a "$PAPER/data" "$CLAIMS/data"
+  fi
+  "$QSCOPE" reproduce --profile claims --out "$CLAIMS"   # resumes; finds finished stages complete
+  rm -f screenshots/claims_*
+  cp "$CLAIMS"/figures/claims_* screenshots/
+  cp "$CLAIMS"/results.md screenshots/results_claims.md
 fi
 
 if want scenes; then
