@@ -16,9 +16,9 @@
 // FMA 2, add / mul / sub / div / sqrt 1, max / compare / shuffle 0. Per training row
 // (I = 5 inputs, Hp = 64 units): forward 2 I Hp + (2 Hp - 16) + 16 (lane sums, TreeSum16 and
 // b2), loss 5, dout x 5, backward 2 Hp (w2) + Hp (b1) + I Hp (w1 sums); per step (I + 1) Hp
-// gradient products + 15 + 12 per packed parameter for Adam; per validation row the forward
-// + 3 (double). 23.5 MFLOP per net-epoch for the paper's shape; the textbook count
-// (backpropagation without w2 factored out) is 28.7 MFLOP, also reported.
+// gradient products + 15 + 12 per parameter for Adam ((I + 2) Hp lanes and b2); per validation
+// row the forward + 3 (double). 23.5 MFLOP per net-epoch for the paper's shape; the textbook
+// count (backpropagation without w2 factored out) is 28.7 MFLOP, also reported.
 #include <benchmark/benchmark.h>
 #include <time.h>
 
@@ -37,7 +37,8 @@
 
 namespace qscope {
 
-double FmaPeakGflops(int threads);  // bench_fma_peak.cpp
+double FmaPeakGflops(int threads);               // bench_fma_peak.cpp
+double FmaPeakGflopsNow(int threads, int runs);  // bench_fma_peak.cpp
 
 namespace {
 
@@ -84,7 +85,7 @@ FlopCounts FlopsPerNetEpoch(int n, const FitOptions& fo, int inputs = 5) {
   const double i = inputs, hp = (fo.hidden + 15) / 16 * 16, h = fo.hidden;
   const double num_val = std::lround(fo.validation_fraction * n), num_train = n - num_val;
   const double steps = std::ceil(num_train / fo.batch_size);
-  const double packed = (i + 2) * hp + 16;
+  const double packed = (i + 2) * hp + 1;  // b2's Adam update is scalar
   const double forward = 2 * i * hp + (2 * hp - 16) + 16;
   const double train_row = forward + 5 + i + 2 * hp + hp + i * hp;
   const double step = (i + 1) * hp + 15 + 12 * packed;
@@ -195,6 +196,64 @@ BENCHMARK(BM_LockstepFit)
     ->Iterations(1)
     ->Repetitions(3)
     ->DisplayAggregatesOnly(true)
+    ->Unit(benchmark::kMillisecond);
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// Scaling from 1 to 2 threads of N nets, against the FMA peak's own scaling in the same run:
+// 5 rounds of (peak on 1 thread, fit on 1 thread, peak on 2 threads, fit on 2 threads), so a
+// neighbour's load hits both sides alike; medians. cpu_growth is the CPU time per net-epoch
+// on 2 threads over that on 1: above 1, each thread runs slower beside the other (shared
+// caches, memory, the host), not for want of work (nets are split whole, no barriers).
+void BM_LockstepScaling(benchmark::State& state) {
+  const Problem& p = RealIteration();
+  if (!p.error.empty()) return state.SkipWithError(p.error.c_str());
+  const int nets = static_cast<int>(state.range(0));
+  const int epochs = std::max(4, 400 / nets);
+  std::vector<FitJob> jobs(nets);
+  auto fit_on = [&](int threads) {
+    return [&, threads](int e) {
+      for (int k = 0; k < nets; ++k) {
+        jobs[k] = FitJob{p.y, {}, FixedEpochs(e), nullptr};
+        jobs[k].options.seed = k;
+      }
+      benchmark::DoNotOptimize(FitMlps(p.x, jobs, threads).data());
+    };
+  };
+  std::vector<double> wall1, wall2, cpu1, cpu2, peak1, peak2;
+  for (auto _ : state) {
+    for (int round = 0; round < 5; ++round) {
+      peak1.push_back(FmaPeakGflopsNow(1, 3));
+      const Timing one = PerNetEpoch(nets, epochs, fit_on(1));
+      peak2.push_back(FmaPeakGflopsNow(2, 3));
+      const Timing two = PerNetEpoch(nets, epochs, fit_on(2));
+      wall1.push_back(one.wall);
+      cpu1.push_back(one.cpu);
+      wall2.push_back(two.wall);
+      cpu2.push_back(two.cpu);
+    }
+    state.SetIterationTime(Median(wall2));
+  }
+  const double scaling = Median(wall1) / Median(wall2),
+               peak_scaling = Median(peak2) / Median(peak1);
+  state.counters["ms_per_net_epoch_1t"] = Median(wall1) * 1e3;
+  state.counters["ms_per_net_epoch_2t"] = Median(wall2) * 1e3;
+  state.counters["ms_cpu_per_net_epoch_1t"] = Median(cpu1) * 1e3;
+  state.counters["ms_cpu_per_net_epoch_2t"] = Median(cpu2) * 1e3;
+  state.counters["scaling"] = scaling;
+  state.counters["peak_scaling"] = peak_scaling;
+  state.counters["scaling_vs_peak"] = scaling / peak_scaling;
+  state.counters["cpu_growth"] = Median(cpu2) / Median(cpu1);
+}
+BENCHMARK(BM_LockstepScaling)
+    ->ArgNames({"nets"})
+    ->Arg(16)
+    ->Arg(100)
+    ->UseManualTime()
+    ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 
 // One full fit as the paper runs it (early stopping, patience 50): epochs and seconds.

@@ -87,18 +87,13 @@ BENCHMARK(BM_FmaPeak)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kM
 
 }  // namespace
 
-// The peak on `threads` threads in GFLOP/s, measured once per thread count (the best of five
-// 0.1 s runs, so a neighbour's burst does not lower it): the fit benchmarks report their
-// GFLOP/s as a share of it.
-double FmaPeakGflops(int threads) {
-  static std::mutex mutex;
-  static std::vector<double> cache(8, 0.0);
-  std::lock_guard<std::mutex> lock(mutex);
+// The peak on `threads` threads in GFLOP/s, measured now: the best of `runs` runs of about
+// 0.1 s each, so a neighbour's burst does not lower it.
+double FmaPeakGflopsNow(int threads, int runs) {
   threads = std::clamp(threads, 1, 7);
-  if (cache[threads] > 0) return cache[threads];
   const int64_t rounds = 2'000'000;
   double best = 0;
-  for (int rep = 0; rep < 5; ++rep) {
+  for (int rep = 0; rep < runs; ++rep) {
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<std::thread> pool;
     for (int t = 1; t < threads; ++t) {
@@ -109,8 +104,18 @@ double FmaPeakGflops(int threads) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     best = std::max(best, threads * kFlopsPerRound * rounds / s * 1e-9);
   }
-  cache[threads] = best;
   return best;
+}
+
+// FmaPeakGflopsNow(threads, 5), measured once per thread count: the fit benchmarks report
+// their GFLOP/s as a share of it.
+double FmaPeakGflops(int threads) {
+  static std::mutex mutex;
+  static std::vector<double> cache(8, 0.0);
+  std::lock_guard<std::mutex> lock(mutex);
+  threads = std::clamp(threads, 1, 7);
+  if (cache[threads] == 0) cache[threads] = FmaPeakGflopsNow(threads, 5);
+  return cache[threads];
 }
 
 }  // namespace qscope

@@ -48,6 +48,7 @@ FitKernelNet::FitKernelNet(int inputs, int hidden, int max_batch, FitBackend bac
   const int lane_rows = std::max(kForwardChunk, RoundUp(max_batch, kFitLanes));
   lane_out_ = AlignedFloats(static_cast<size_t>(lane_rows) * kFitLanes);
   dxd_ = AlignedFloats(static_cast<size_t>(max_batch) * kDxdStride);
+  xrows_ = AlignedFloats(static_cast<size_t>(lane_rows) * kXRowStride);
 }
 
 int FitKernelNet::PackedIndex(int q) const {
@@ -84,8 +85,8 @@ void FitKernelNet::ResetAdam() {
 }
 
 FitKernelNet::View FitKernelNet::MakeView() {
-  return {inputs_,        blocks_,      params_.data(), grad_.data(),     adam_m_.data(),
-          adam_v_.data(), num_packed(), act_.data(),    lane_out_.data(), dxd_.data()};
+  return {inputs_,      blocks_,     params_.data(),   grad_.data(), adam_m_.data(), adam_v_.data(),
+          num_packed(), act_.data(), lane_out_.data(), dxd_.data(),  xrows_.data()};
 }
 
 void FitKernelNet::Forward(const float* x, const int* cols, int n, float* out) {

@@ -127,14 +127,19 @@ class FitKernelNet {
     float* act;       // max_batch x Hp: activations of the batch
     float* lane_out;  // rows x 16 (rows: max(kForwardChunk, max_batch rounded up to 16)):
                       // per-lane output sums before TreeSum16
-    float* dxd;       // max_batch x kDxdStride: dout x_i for i < inputs, then dout
+    float* dxd;       // max_batch x kDxdStride: dout x_i for i < inputs, then dout (the
+                      // AVX-512 backend packs rows kXRowStride apart)
+    float* xrows;     // rows x kXRowStride (rows as lane_out): a batch's input rows packed
+                      // in order, zero past the inputs (the AVX-512 backend's copy)
   };
+  // Floats per packed input row of View::xrows.
+  static constexpr int kXRowStride = 8;
 
  private:
   View MakeView();
   int inputs_, hidden_, blocks_, max_batch_;
   FitBackend backend_;
-  AlignedFloats params_, grad_, adam_m_, adam_v_, act_, lane_out_, dxd_;
+  AlignedFloats params_, grad_, adam_m_, adam_v_, act_, lane_out_, dxd_, xrows_;
   int64_t adam_steps_ = 0;
   double beta1_power_ = 1, beta2_power_ = 1;
 };

@@ -6,6 +6,8 @@
 // (forward) or gradient sums (backward) held in registers across the rows:
 //   forward   10 FMA + 2 max + 2 FMA per row and pair; inputs broadcast from the row
 //   backward  12 masked adds (on the FP add pipes) + 2 FMA + 2 compares per row and pair
+// The batch's input rows are gathered from x once per step into a packed copy (xrows), which
+// the forward passes and the dout x products then read in order from L1.
 #include <algorithm>
 #include <stdexcept>
 
@@ -32,12 +34,27 @@ namespace {
 
 constexpr int kIn = 5;
 constexpr int kL = kFitLanes;
+// Both per-row records are 8 floats here (inputs + 1 <= 8): xrows (x_0..x_4, zeros) and dxd
+// (dout x_0..dout x_4, dout), so one register holds two rows.
+constexpr int kRow = FitKernelNet::kXRowStride;
+static_assert(kRow == 8 && kRow <= FitKernelNet::kDxdStride && kIn + 1 <= kRow);
+
+// The n input rows picked by cols, packed in order into xrows (kRow floats each): each phase
+// then reads them from L1 in sequence instead of gathering columns of x again.
+void PackRows(const float* x, const int* cols, int n, float* xrows) {
+  const __m256i first5 = _mm256_setr_epi32(-1, -1, -1, -1, -1, 0, 0, 0);
+  for (int r = 0; r < n; ++r) {
+    // the 5 inputs of the column (a masked load never reads past them)
+    _mm256_store_ps(xrows + static_cast<ptrdiff_t>(r) * kRow,
+                    _mm256_maskload_ps(x + static_cast<ptrdiff_t>(cols[r]) * kIn, first5));
+  }
+}
 
 // Phase 1 for the blocks [b, b + kBlocks) (kBlocks 1 or 2): activations (kStoreAct) and the
 // per-lane output sums of n rows; kFirst when b == 0 (the sums start with a product).
 template <int kBlocks, bool kStoreAct, bool kFirst>
-void ForwardBlocks(const FitKernelNet::View& v, int b, const float* xs, const int* cols, int n,
-                   float* act, float* lane_out) {
+void ForwardBlocks(const FitKernelNet::View& v, int b, const float* xrows, int n, float* act,
+                   float* lane_out) {
   const int hp = v.blocks * kL;
   const float* w1 = v.params;
   const float* b1 = w1 + kIn * hp;
@@ -51,7 +68,7 @@ void ForwardBlocks(const FitKernelNet::View& v, int b, const float* xs, const in
   }
   const __m512 zero = _mm512_setzero_ps();
   for (int r = 0; r < n; ++r) {
-    const float* x = xs + static_cast<ptrdiff_t>(cols[r]) * kIn;
+    const float* x = xrows + static_cast<ptrdiff_t>(r) * kRow;
     __m512 xb[kIn];
     for (int i = 0; i < kIn; ++i) xb[i] = _mm512_set1_ps(x[i]);
     __m512 a[kBlocks];
@@ -72,19 +89,19 @@ void ForwardBlocks(const FitKernelNet::View& v, int b, const float* xs, const in
 }
 
 template <bool kStoreAct>
-void ForwardLanes(const FitKernelNet::View& v, const float* x, const int* cols, int n, float* act,
+void ForwardLanes(const FitKernelNet::View& v, const float* xrows, int n, float* act,
                   float* lane_out) {
   int b = 0;
   if (v.blocks >= 2) {
-    ForwardBlocks<2, kStoreAct, true>(v, 0, x, cols, n, act, lane_out);
+    ForwardBlocks<2, kStoreAct, true>(v, 0, xrows, n, act, lane_out);
     b = 2;
   } else {
-    ForwardBlocks<1, kStoreAct, true>(v, 0, x, cols, n, act, lane_out);
+    ForwardBlocks<1, kStoreAct, true>(v, 0, xrows, n, act, lane_out);
     b = 1;
   }
   for (; b + 2 <= v.blocks; b += 2)
-    ForwardBlocks<2, kStoreAct, false>(v, b, x, cols, n, act, lane_out);
-  if (b < v.blocks) ForwardBlocks<1, kStoreAct, false>(v, b, x, cols, n, act, lane_out);
+    ForwardBlocks<2, kStoreAct, false>(v, b, xrows, n, act, lane_out);
+  if (b < v.blocks) ForwardBlocks<1, kStoreAct, false>(v, b, xrows, n, act, lane_out);
 }
 
 // GCC 12's unmasked shuffles and permutes start from _mm512_undefined_ps(), which -Wall
@@ -146,7 +163,7 @@ inline __m512 MaskedAccumulate(__m512 s, __mmask16 on, __m512 t, __m512 one) {
 // Phase 2 for the blocks [b, b + kBlocks): gradient sums over the m rows, then the gradient.
 template <int kBlocks>
 void BackwardBlocks(const FitKernelNet::View& v, int b, int m) {
-  const int hp = v.blocks * kL, rs = FitKernelNet::kDxdStride;
+  const int hp = v.blocks * kL;
   __m512 s[kBlocks][kIn], sb[kBlocks], g2[kBlocks];
   for (int k = 0; k < kBlocks; ++k) {
     for (int i = 0; i < kIn; ++i) s[k][i] = _mm512_setzero_ps();
@@ -155,7 +172,7 @@ void BackwardBlocks(const FitKernelNet::View& v, int b, int m) {
   const __m512 zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1.0f);
   for (int r = 0; r < m; ++r) {
     const float* a_row = v.act + static_cast<ptrdiff_t>(r) * hp + b * kL;
-    const float* dd = v.dxd + static_cast<ptrdiff_t>(r) * rs;
+    const float* dd = v.dxd + static_cast<ptrdiff_t>(r) * kRow;
     const __m512 dout = _mm512_set1_ps(dd[kIn]);
     __m512 dx[kIn];
     for (int i = 0; i < kIn; ++i) dx[i] = _mm512_set1_ps(dd[i]);
@@ -190,7 +207,8 @@ void Forward(const FitKernelNet::View& v, const float* x, const int* cols, int n
   const __m512 b2 = _mm512_set1_ps(OutputB2(v));
   for (int c = 0; c < n; c += FitKernelNet::kForwardChunk) {
     const int m = std::min(FitKernelNet::kForwardChunk, n - c);
-    ForwardLanes<false>(v, x, cols + c, m, nullptr, v.lane_out);
+    PackRows(x, cols + c, m, v.xrows);
+    ForwardLanes<false>(v, v.xrows, m, nullptr, v.lane_out);
     for (int g = 0; g < m; g += kL) {
       const __m512 q = _mm512_add_ps(TreeSum16Rows(v.lane_out + g * kL), b2);
       _mm512_mask_storeu_ps(out + c + g, TailMask(m - g), q);
@@ -200,13 +218,15 @@ void Forward(const FitKernelNet::View& v, const float* x, const int* cols, int n
 
 double Gradient(const FitKernelNet::View& v, const float* x, const int* cols, const float* y,
                 int m) {
-  const int rs = FitKernelNet::kDxdStride;
-  ForwardLanes<true>(v, x, cols, m, v.act, v.lane_out);
+  PackRows(x, cols, m, v.xrows);
+  ForwardLanes<true>(v, v.xrows, m, v.act, v.lane_out);
   const __m512 b2 = _mm512_set1_ps(OutputB2(v));
   const __m512 scale = _mm512_set1_ps(2.0f / static_cast<float>(m));
   __m512 sq = _mm512_setzero_ps(), db2 = _mm512_setzero_ps();
-  alignas(64) float dout[kL];
-  const __m256i first5 = _mm256_setr_epi32(-1, -1, -1, -1, -1, 0, 0, 0);
+  // per pair of rows (2k, 2k + 1) of a group: dout of row 2k in lanes 0..7, of 2k + 1 in 8..15
+  // (a permute in registers: no round trip of dout through memory)
+  const __m512i pair_lanes = _mm512_setr_epi32(0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1);
+  constexpr __mmask16 kDoutLanes = (1 << kIn) | (1 << (kRow + kIn));
   for (int g = 0; g < m; g += kL) {
     const __mmask16 live = TailMask(m - g);
     const __m512 q = _mm512_add_ps(TreeSum16Rows(v.lane_out + g * kL), b2);
@@ -214,27 +234,27 @@ double Gradient(const FitKernelNet::View& v, const float* x, const int* cols, co
     const __m512 dz = _mm512_maskz_mul_ps(live, d, scale);
     sq = _mm512_mask3_fmadd_ps(d, d, sq, live);
     db2 = _mm512_mask_add_ps(db2, live, db2, dz);
-    _mm512_store_ps(dout, dz);
     const int rows_here = std::min(kL, m - g);
-    for (int k = 0; k < rows_here; ++k) {
-      const int r = g + k;
-      // the 5 inputs of the column (a masked load never reads past them)
-      const __m256 xr = _mm256_maskload_ps(x + static_cast<ptrdiff_t>(cols[r]) * kIn, first5);
-      const __m256 dk = _mm256_set1_ps(dout[k]);
-      // dout x_i in lanes 0..4, dout itself in lane 5
-      _mm256_store_ps(v.dxd + static_cast<ptrdiff_t>(r) * rs,
-                      _mm256_blend_ps(_mm256_mul_ps(xr, dk), dk, 1 << kIn));
+    for (int k = 0; 2 * k < rows_here; ++k) {
+      const ptrdiff_t r = g + 2 * k;
+      const __m512 dk = _mm512_maskz_permutexvar_ps(
+          kAll, _mm512_add_epi32(_mm512_set1_epi32(2 * k), pair_lanes), dz);
+      // dout x_i in lanes 0..4, dout itself in lane 5 (8..12 and 13 for the second row)
+      const __m512 xr = _mm512_load_ps(v.xrows + r * kRow);
+      _mm512_store_ps(v.dxd + r * kRow,
+                      _mm512_mask_blend_ps(kDoutLanes, _mm512_mul_ps(xr, dk), dk));
     }
   }
   int b = 0;
   for (; b + 2 <= v.blocks; b += 2) BackwardBlocks<2>(v, b, m);
   if (b < v.blocks) BackwardBlocks<1>(v, b, m);
-  // g_b2 = TreeSum16 of the per-lane sums: the same shuffles on a lone row
-  alignas(64) float lanes[kL * kL] = {};
+  // g_b2 = TreeSum16 of the per-lane sums, pairing (l, l+8), (l, l+4), (l, l+2), (l, l+1)
+  alignas(64) float lanes[kL];
   _mm512_store_ps(lanes, db2);
-  alignas(64) float sums[kL];
-  _mm512_store_ps(sums, TreeSum16Rows(lanes));
-  v.grad[(kIn + 2) * v.blocks * kL] = sums[0];
+  float s8[8], s4[4];
+  for (int l = 0; l < 8; ++l) s8[l] = lanes[l] + lanes[l + 8];
+  for (int l = 0; l < 4; ++l) s4[l] = s8[l] + s8[l + 4];
+  v.grad[(kIn + 2) * v.blocks * kL] = (s4[0] + s4[2]) + (s4[1] + s4[3]);
   alignas(64) float sq_lanes[kL];
   _mm512_store_ps(sq_lanes, sq);
   double loss = 0;
@@ -263,7 +283,19 @@ void Adam(const FitKernelNet::View& v, const AdamStepConstants& c) {
   for (int b = 0; b < v.blocks; ++b) {
     for (int row = 0; row < kIn + 2; ++row) update(row * hp + b * kL);
   }
-  update((kIn + 2) * hp);
+  // b2 alone (its block's other lanes are padding, zero with a zero gradient): scalar, so the
+  // divider works on one lane instead of 16
+  const int k = (kIn + 2) * hp;
+  const __m128 g = _mm_load_ss(v.grad + k);
+  const __m128 mo = _mm_fmadd_ss(_mm_set_ss(c.beta1), _mm_load_ss(v.adam_m + k),
+                                 _mm_mul_ss(_mm_set_ss(c.one_minus_beta1), g));
+  const __m128 ve = _mm_fmadd_ss(_mm_set_ss(c.beta2), _mm_load_ss(v.adam_v + k),
+                                 _mm_mul_ss(_mm_set_ss(c.one_minus_beta2), _mm_mul_ss(g, g)));
+  _mm_store_ss(v.adam_m + k, mo);
+  _mm_store_ss(v.adam_v + k, ve);
+  const __m128 step = _mm_div_ss(_mm_mul_ss(_mm_set_ss(c.lr_t), mo),
+                                 _mm_add_ss(_mm_sqrt_ss(ve), _mm_set_ss(c.epsilon)));
+  _mm_store_ss(v.params + k, _mm_sub_ss(_mm_load_ss(v.params + k), step));
 }
 
 #else  // no AVX-512F in this build
