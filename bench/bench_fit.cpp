@@ -37,8 +37,9 @@
 
 namespace qscope {
 
-double FmaPeakGflops(int threads);               // bench_fma_peak.cpp
-double FmaPeakGflopsNow(int threads, int runs);  // bench_fma_peak.cpp
+double FmaPeakGflops(int threads);                               // bench_fma_peak.cpp
+double FmaPeakGflopsNow(int threads, int runs, int64_t rounds);  // bench_fma_peak.cpp
+double FmaPeakGflopsPerCpuSecond(int threads, int runs);         // bench_fma_peak.cpp
 
 namespace {
 
@@ -205,9 +206,12 @@ double Median(std::vector<double> v) {
 
 // Scaling from 1 to 2 threads of N nets, against the FMA peak's own scaling in the same run:
 // 5 rounds of (peak on 1 thread, fit on 1 thread, peak on 2 threads, fit on 2 threads), so a
-// neighbour's load hits both sides alike; medians. cpu_growth is the CPU time per net-epoch
-// on 2 threads over that on 1: above 1, each thread runs slower beside the other (shared
-// caches, memory, the host), not for want of work (nets are split whole, no barriers).
+// neighbour's load hits both sides alike; medians. On a loaded machine wall-time scaling
+// mostly shows the share of the cores the other load leaves; the CPU-time counters do not:
+// cpu_growth is the CPU time per net-epoch on 2 threads over that on 1 (above 1: each thread
+// runs slower beside the other; nets are split whole, no barriers, so not for want of work),
+// peak_cpu_growth the same for the FMA chains (the slowdown the cores give each other
+// anyway), cpu_growth_vs_peak their ratio (1: the fit loses no more than the chains do).
 void BM_LockstepScaling(benchmark::State& state) {
   const Problem& p = RealIteration();
   if (!p.error.empty()) return state.SkipWithError(p.error.c_str());
@@ -223,12 +227,14 @@ void BM_LockstepScaling(benchmark::State& state) {
       benchmark::DoNotOptimize(FitMlps(p.x, jobs, threads).data());
     };
   };
-  std::vector<double> wall1, wall2, cpu1, cpu2, peak1, peak2;
+  std::vector<double> wall1, wall2, cpu1, cpu2, peak1, peak2, peak_cpu1, peak_cpu2;
   for (auto _ : state) {
     for (int round = 0; round < 5; ++round) {
-      peak1.push_back(FmaPeakGflopsNow(1, 3));
+      peak1.push_back(FmaPeakGflopsNow(1, 3, 2'000'000));
+      peak_cpu1.push_back(FmaPeakGflopsPerCpuSecond(1, 3));
       const Timing one = PerNetEpoch(nets, epochs, fit_on(1));
-      peak2.push_back(FmaPeakGflopsNow(2, 3));
+      peak2.push_back(FmaPeakGflopsNow(2, 3, 2'000'000));
+      peak_cpu2.push_back(FmaPeakGflopsPerCpuSecond(2, 3));
       const Timing two = PerNetEpoch(nets, epochs, fit_on(2));
       wall1.push_back(one.wall);
       cpu1.push_back(one.cpu);
@@ -246,7 +252,11 @@ void BM_LockstepScaling(benchmark::State& state) {
   state.counters["scaling"] = scaling;
   state.counters["peak_scaling"] = peak_scaling;
   state.counters["scaling_vs_peak"] = scaling / peak_scaling;
-  state.counters["cpu_growth"] = Median(cpu2) / Median(cpu1);
+  const double cpu_growth = Median(cpu2) / Median(cpu1);
+  const double peak_cpu_growth = Median(peak_cpu1) / Median(peak_cpu2);
+  state.counters["cpu_growth"] = cpu_growth;
+  state.counters["peak_cpu_growth"] = peak_cpu_growth;
+  state.counters["cpu_growth_vs_peak"] = cpu_growth / peak_cpu_growth;
 }
 BENCHMARK(BM_LockstepScaling)
     ->ArgNames({"nets"})
@@ -255,6 +265,81 @@ BENCHMARK(BM_LockstepScaling)
     ->UseManualTime()
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
+
+// Where an epoch's time goes: each part of the fit on its own, the best of many runs (robust
+// to a neighbour's load, so the parts add up to less than a loaded epoch), with its GFLOP/s
+// as a share of the 1-thread FMA peak measured the same way. Parts of one net-epoch of the paper's
+// shape: 140 gradients of 100 rows (forward, loss, backward), 140 Adam updates, the validation
+// forward pass of 6,000 rows, the shuffle of the 14,000 training rows (no FLOPs). Counters: us_*
+// per part once, share_* its share of the epoch's sum, peak_* its GFLOP/s over the FMA peak.
+void BM_FitPhases(benchmark::State& state) {
+  const Problem& p = RealIteration();
+  if (!p.error.empty()) return state.SkipWithError(p.error.c_str());
+  const FitOptions fo;
+  const int n = static_cast<int>(p.y.size());
+  std::vector<int> train, val;
+  SplitRows(n, fo.validation_fraction, 1, &train, &val);
+  const int num_train = static_cast<int>(train.size()), num_val = static_cast<int>(val.size());
+  const int b = fo.batch_size, steps = (num_train + b - 1) / b;
+  std::vector<float> train_y(num_train), out(num_val);
+  for (int k = 0; k < num_train; ++k) train_y[k] = p.y[train[k]];
+  Mlp net(5, fo.hidden);
+  net.InitGlorotUniform(7);
+  FitKernelNet kernel(5, fo.hidden, b, DefaultFitBackend(5));
+  kernel.SetNet(net);
+  auto best_of = [](int runs, auto&& f) {
+    double best = 1e30;
+    for (int r = 0; r < runs; ++r) {
+      const auto t0 = Clock::now();
+      f();
+      best = std::min(best, Since(t0));
+    }
+    return best;
+  };
+  double gradient = 0, adam = 0, forward = 0, shuffle = 0;
+  for (auto _ : state) {
+    int start = 0;
+    gradient = best_of(2000, [&] {
+      const int m = std::min(b, num_train - start);
+      benchmark::DoNotOptimize(
+          kernel.Gradient(p.x.data(), train.data() + start, train_y.data() + start, m));
+      start = (start + b) % (steps * b);
+    });
+    adam = best_of(2000, [&] { kernel.AdamStep(fo.adam); });
+    forward = best_of(200, [&] {
+      kernel.Forward(p.x.data(), val.data(), num_val, out.data());
+      benchmark::ClobberMemory();
+    });
+    Rng rng(3);
+    shuffle = best_of(200, [&] {
+      ShuffleRows(&train, &rng);  // the fitter swaps (column, target) pairs: twice the moves
+      benchmark::ClobberMemory();
+    });
+  }
+  const double hp = (fo.hidden + 15) / 16 * 16, in = 5;
+  const double fwd_row = 2 * in * hp + (2 * hp - 16) + 16;
+  const double gradient_flops = b * (fwd_row + 5 + in + 2 * hp + hp + in * hp) + (in + 1) * hp + 15;
+  const double adam_flops = 12 * ((in + 2) * hp + 1), forward_flops = num_val * fwd_row;
+  // the peak measured as the parts are: the best of many short runs (30,000 rounds: ~0.1 ms)
+  const double peak = FmaPeakGflopsNow(1, 300, 30'000) * 1e9;
+  state.counters["peak_GFLOPs"] = peak * 1e-9;
+  const double epoch = steps * (gradient + adam) + forward + shuffle;
+  state.SetIterationTime(epoch);
+  state.counters["us_gradient"] = gradient * 1e6;
+  state.counters["us_adam"] = adam * 1e6;
+  state.counters["us_val_forward"] = forward * 1e6;
+  state.counters["us_shuffle"] = shuffle * 1e6;
+  state.counters["share_gradient"] = steps * gradient / epoch;
+  state.counters["share_adam"] = steps * adam / epoch;
+  state.counters["share_val_forward"] = forward / epoch;
+  state.counters["share_shuffle"] = shuffle / epoch;
+  state.counters["peak_gradient"] = gradient_flops / gradient / peak;
+  state.counters["peak_adam"] = adam_flops / adam / peak;
+  state.counters["peak_val_forward"] = forward_flops / forward / peak;
+  state.counters["ms_per_net_epoch_sum"] = epoch * 1e3;
+  state.counters["peak_epoch_sum"] = FlopsPerNetEpoch(n, fo).executed / epoch / peak;
+}
+BENCHMARK(BM_FitPhases)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
 
 // One full fit as the paper runs it (early stopping, patience 50): epochs and seconds.
 void BM_FullFit(benchmark::State& state) {

@@ -3,6 +3,7 @@
 // the FMA latency on both FMA pipes, on 1 and 2 threads. Counter GFLOPs: 2 flops per lane and
 // FMA, summed over threads, per second of wall time.
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -87,11 +88,10 @@ BENCHMARK(BM_FmaPeak)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kM
 
 }  // namespace
 
-// The peak on `threads` threads in GFLOP/s, measured now: the best of `runs` runs of about
-// 0.1 s each, so a neighbour's burst does not lower it.
-double FmaPeakGflopsNow(int threads, int runs) {
+// The peak on `threads` threads in GFLOP/s, measured now: the best of `runs` runs of `rounds`
+// rounds (2,000,000: about 10 ms), so a neighbour's burst does not lower it.
+double FmaPeakGflopsNow(int threads, int runs, int64_t rounds) {
   threads = std::clamp(threads, 1, 7);
-  const int64_t rounds = 2'000'000;
   double best = 0;
   for (int rep = 0; rep < runs; ++rep) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -107,14 +107,45 @@ double FmaPeakGflopsNow(int threads, int runs) {
   return best;
 }
 
-// FmaPeakGflopsNow(threads, 5), measured once per thread count: the fit benchmarks report
-// their GFLOP/s as a share of it.
+// GFLOP per CPU second of each of `threads` threads running the FMA chains at once (the best
+// of `runs` runs, the mean over the threads): what one thread gets done per second it runs,
+// whatever share of the cores the machine's other load leaves it. Below its 1-thread value
+// on 2 threads, the cores slow each other down (shared host core, power, caches).
+double FmaPeakGflopsPerCpuSecond(int threads, int runs) {
+  threads = std::clamp(threads, 1, 7);
+  const int64_t rounds = 2'000'000;
+  auto thread_seconds = [] {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+  };
+  double best = 0;
+  for (int rep = 0; rep < runs; ++rep) {
+    std::vector<double> seconds(threads);
+    auto run = [&](int t) {
+      const double c0 = thread_seconds();
+      benchmark::DoNotOptimize(FmaChains(rounds, 2.0f + t));
+      seconds[t] = thread_seconds() - c0;
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(run, t);
+    run(0);
+    for (auto& th : pool) th.join();
+    double sum = 0;
+    for (double sec : seconds) sum += kFlopsPerRound * rounds / sec * 1e-9;
+    best = std::max(best, sum / threads);
+  }
+  return best;
+}
+
+// FmaPeakGflopsNow(threads, 5, 2'000'000), measured once per thread count: the fit benchmarks
+// report their GFLOP/s as a share of it.
 double FmaPeakGflops(int threads) {
   static std::mutex mutex;
   static std::vector<double> cache(8, 0.0);
   std::lock_guard<std::mutex> lock(mutex);
   threads = std::clamp(threads, 1, 7);
-  if (cache[threads] == 0) cache[threads] = FmaPeakGflopsNow(threads, 5);
+  if (cache[threads] == 0) cache[threads] = FmaPeakGflopsNow(threads, 5, 2'000'000);
   return cache[threads];
 }
 
