@@ -169,8 +169,8 @@ def table(rows, single, batched, nets_batched):
           f"{batched['ms']:.2f} ms per net-epoch wall, {batched['ms_cpu']:.2f} CPU")
     print()
     print("| nets | threads | ms/net-epoch wall | ms/net-epoch CPU | GFLOP/s | of FMA peak "
-          "| x Eigen FitMlp | x torch | x torch bmm | 2-thread scaling |")
-    print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+          "| x Eigen FitMlp | x torch | x torch CPU | x torch bmm | 2-thread scaling |")
+    print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for threads in (1, 2):
         for nets in (1, 4, 16, 64, 100):
             b = find(rows, f"BM_LockstepFit/nets:{nets}/threads:{threads}/")
@@ -180,7 +180,29 @@ def table(rows, single, batched, nets_batched):
             print(f"| {nets} | {threads} | {ms:.3f} | {b['ms_cpu_per_net_epoch']:.3f} | "
                   f"{b['GFLOPs']:.0f} | {100 * b['peak_share']:.0f} % | "
                   f"{eigen['ms_per_net_epoch'] / ms:.1f} | {single['ms'] / ms:.0f} | "
+                  f"{single['ms_cpu'] / b['ms_cpu_per_net_epoch']:.0f} | "
                   f"{batched['ms'] / ms:.0f} | {scaling} |")
+    print()
+    for nets in (16, 100):
+        s = find(rows, f"BM_LockstepScaling/nets:{nets}/")
+        if s:
+            print(f"scaling, {nets} nets (medians of 5 interleaved rounds): wall "
+                  f"{s['ms_per_net_epoch_1t']:.3f} -> {s['ms_per_net_epoch_2t']:.3f} ms per net-epoch "
+                  f"= {s['scaling']:.2f}x, FMA peak {s['peak_scaling']:.2f}x, ratio "
+                  f"{s['scaling_vs_peak']:.2f}; CPU per net-epoch {s['ms_cpu_per_net_epoch_1t']:.3f}"
+                  f" -> {s['ms_cpu_per_net_epoch_2t']:.3f} ms (x{s['cpu_growth']:.3f}; the FMA "
+                  f"chains' CPU cost x{s['peak_cpu_growth']:.3f}; ratio {s['cpu_growth_vs_peak']:.3f})")
+    f = find(rows, "BM_FitPhases")
+    if f:
+        print(f"parts of a net-epoch, each alone (best of many runs), against the FMA peak measured "
+              f"the same way ({f['peak_GFLOPs']:.0f} GFLOP/s):")
+        for part, n in (("gradient", 140), ("adam", 140), ("val_forward", 1), ("shuffle", 1)):
+            peak = f.get(f"peak_{part}")
+            peak = f"{100 * peak:.0f} % of peak" if peak is not None else "no FLOPs"
+            print(f"  {part:12s} {n:3d} x {f[f'us_{part}']:7.2f} us = "
+                  f"{100 * f[f'share_{part}']:4.1f} % of the time, {peak}")
+        print(f"  sum {f['ms_per_net_epoch_sum']:.3f} ms per net-epoch = "
+              f"{100 * f['peak_epoch_sum']:.0f} % of peak")
 
 
 def main():
@@ -197,6 +219,7 @@ def main():
     torch.manual_seed(0)
     x, y, what = load_problem(a.run, a.iteration)
     xt, yt, xv, yv = split(x, y)
+    load_before = os.getloadavg()
     rows = run_bench(a.bench) if a.bench else None
     torch.set_num_threads(a.threads)
     single = single_peer(xt, yt, xv, yv, a.epochs, a.full)
@@ -213,6 +236,8 @@ def main():
         batched = batched_peer(xt, yt, xv, yv, a.batched, a.batched_epochs)
         print(f"torch batched, {a.batched} nets, 1 thread: {batched['ms']:.2f} ms per net-epoch "
               f"wall (median of {a.batched_epochs} epochs), {batched['ms_cpu']:.2f} ms CPU")
+    print(f"load average (1/5/15 min) before: {load_before[0]:.1f} {load_before[1]:.1f} "
+          f"{load_before[2]:.1f}, after: " + " ".join(f"{v:.1f}" for v in os.getloadavg()))
     if rows:
         print()
         if a.threads != 1:
