@@ -389,19 +389,23 @@ TEST_CASE("backends agree bit for bit where the CPU has FMA", "[core][lockstep]"
   Eigen::MatrixXf x;
   std::vector<float> y;
   SmoothProblem(900, 12, &x, &y);
-  for (int h : {64, 40, 16, 100}) {
-    FitOptions fo;
-    fo.hidden = h;
-    fo.seed = 70 + h;
-    fo.max_epochs = 12;
-    fo.batch_size = 64;  // 630 training rows: a last batch of 54, not a multiple of 16
-    const FitJob job{y, {}, fo, nullptr};
-    const FitResult a =
-        FitMlpsOnBackend(x, std::span<const FitJob>(&job, 1), 1, FitBackend::kPortable)[0];
-    const FitResult b =
-        FitMlpsOnBackend(x, std::span<const FitJob>(&job, 1), 1, FitBackend::kAvx512)[0];
-    INFO("hidden " << h);
-    CHECK(SameResult(a, b));
+  // 630 training rows: batches of 64 leave a last batch of 54, not a multiple of 16; batches
+  // of 97 are odd (the AVX-512 backend builds dout x two rows at a time)
+  for (int batch : {64, 97}) {
+    for (int h : {64, 40, 16, 100}) {
+      FitOptions fo;
+      fo.hidden = h;
+      fo.seed = 70 + h;
+      fo.max_epochs = 12;
+      fo.batch_size = batch;
+      const FitJob job{y, {}, fo, nullptr};
+      const FitResult a =
+          FitMlpsOnBackend(x, std::span<const FitJob>(&job, 1), 1, FitBackend::kPortable)[0];
+      const FitResult b =
+          FitMlpsOnBackend(x, std::span<const FitJob>(&job, 1), 1, FitBackend::kAvx512)[0];
+      INFO("hidden " << h << ", batch " << batch);
+      CHECK(SameResult(a, b));
+    }
   }
 }
 
