@@ -3,6 +3,7 @@
 // the FMA latency on both FMA pipes, on 1 and 2 threads. Counter GFLOPs: 2 flops per lane and
 // FMA, summed over threads, per second of wall time.
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -87,18 +88,12 @@ BENCHMARK(BM_FmaPeak)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kM
 
 }  // namespace
 
-// The peak on `threads` threads in GFLOP/s, measured once per thread count (the best of five
-// 0.1 s runs, so a neighbour's burst does not lower it): the fit benchmarks report their
-// GFLOP/s as a share of it.
-double FmaPeakGflops(int threads) {
-  static std::mutex mutex;
-  static std::vector<double> cache(8, 0.0);
-  std::lock_guard<std::mutex> lock(mutex);
+// The peak on `threads` threads in GFLOP/s, measured now: the best of `runs` runs of `rounds`
+// rounds (2,000,000: about 10 ms), so a neighbour's burst does not lower it.
+double FmaPeakGflopsNow(int threads, int runs, int64_t rounds) {
   threads = std::clamp(threads, 1, 7);
-  if (cache[threads] > 0) return cache[threads];
-  const int64_t rounds = 2'000'000;
   double best = 0;
-  for (int rep = 0; rep < 5; ++rep) {
+  for (int rep = 0; rep < runs; ++rep) {
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<std::thread> pool;
     for (int t = 1; t < threads; ++t) {
@@ -109,8 +104,49 @@ double FmaPeakGflops(int threads) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     best = std::max(best, threads * kFlopsPerRound * rounds / s * 1e-9);
   }
-  cache[threads] = best;
   return best;
+}
+
+// GFLOP per CPU second of each of `threads` threads running the FMA chains at once (the best
+// of `runs` runs, the mean over the threads): what one thread gets done per second it runs,
+// whatever share of the cores the machine's other load leaves it. Below its 1-thread value
+// on 2 threads, the cores slow each other down (shared host core, power, caches).
+double FmaPeakGflopsPerCpuSecond(int threads, int runs) {
+  threads = std::clamp(threads, 1, 7);
+  const int64_t rounds = 2'000'000;
+  auto thread_seconds = [] {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+  };
+  double best = 0;
+  for (int rep = 0; rep < runs; ++rep) {
+    std::vector<double> seconds(threads);
+    auto run = [&](int t) {
+      const double c0 = thread_seconds();
+      benchmark::DoNotOptimize(FmaChains(rounds, 2.0f + t));
+      seconds[t] = thread_seconds() - c0;
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(run, t);
+    run(0);
+    for (auto& th : pool) th.join();
+    double sum = 0;
+    for (double sec : seconds) sum += kFlopsPerRound * rounds / sec * 1e-9;
+    best = std::max(best, sum / threads);
+  }
+  return best;
+}
+
+// FmaPeakGflopsNow(threads, 5, 2'000'000), measured once per thread count: the fit benchmarks
+// report their GFLOP/s as a share of it.
+double FmaPeakGflops(int threads) {
+  static std::mutex mutex;
+  static std::vector<double> cache(8, 0.0);
+  std::lock_guard<std::mutex> lock(mutex);
+  threads = std::clamp(threads, 1, 7);
+  if (cache[threads] == 0) cache[threads] = FmaPeakGflopsNow(threads, 5, 2'000'000);
+  return cache[threads];
 }
 
 }  // namespace qscope
