@@ -5,6 +5,8 @@
 # build-fuzz/tests/fuzz/corpus/, never into the source tree.
 # Usage: scripts/fuzz.sh [--runs N]
 set -euo pipefail
+# the run-directory harness writes two files per input: on tmpfs it runs ~4x faster
+if [ -z "${TMPDIR:-}" ] && [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
 cd "$(dirname "$0")/.."
 runs=""
 if [ "${1:-}" = "--runs" ]; then runs=$2; fi

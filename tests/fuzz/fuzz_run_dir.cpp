@@ -122,9 +122,11 @@ void WriteBytes(const std::string& path, const std::string& bytes) {
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   const char* env = std::getenv("QSCOPE_FUZZ_RUN");
   const fs::path from = env ? env : QSCOPE_FUZZ_DEFAULT_RUN;
-  char tmpl[] = "/tmp/qscope-fuzz-run-XXXXXX";
-  if (!::mkdtemp(tmpl)) std::abort();
-  g_run = std::string(tmpl) + "/run";
+  // TMPDIR=/dev/shm keeps the two file writes per input off the disk's file system
+  const char* tmp = std::getenv("TMPDIR");
+  std::string tmpl = std::string(tmp && *tmp ? tmp : "/tmp") + "/qscope-fuzz-run-XXXXXX";
+  if (!::mkdtemp(tmpl.data())) std::abort();
+  g_run = tmpl + "/run";
   CopyTrimmedRun(from, g_run);
   for (const char* f : kFiles) g_originals.push_back(ReadFile(g_run + "/" + f));
   ReadAll(0);  // the unmodified run must load
