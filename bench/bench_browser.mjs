@@ -159,6 +159,11 @@ async function measure(browser, server, encoding) {
     server_per_click: {
       frames: per('frames_rendered'), frame_ms: per('render_ms'), capture_ms: per('capture_ms'),
       rects: per('rects_marked'), pixels: per('pixels_marked'), rfb_bytes: per('bytes_to_viewers'),
+      frames_drawn: per('frames_drawn'), pixels_drawn: per('pixels_drawn'),
+      imgui_ms: per('imgui_ms'), gl_ms: per('gl_ms'), finish_ms: per('finish_ms'),
+      copy_ms: per('copy_ms'),
+      input_wait_ms: (stats1.input_wait_ms - stats0.input_wait_ms) /
+        Math.max(1, stats1.button_events - stats0.button_events),
     },
   };
 }
@@ -182,6 +187,9 @@ try {
       ` browser decode ${r.browser_decode_ms.toFixed(1)} ms, ${Math.round(r.bytes_per_click / 1024)} KiB` +
       ` | server per click: ${sp.frames.toFixed(1)} frames, ${sp.frame_ms.toFixed(1)} ms frame,` +
       ` ${sp.capture_ms.toFixed(1)} ms capture, ${sp.rects.toFixed(1)} rects, ${Math.round(sp.pixels / 1000)} kpx` +
+      `\n${''.padEnd(15)} per click: ${sp.frames_drawn.toFixed(1)} frames drawn (${Math.round(sp.pixels_drawn / 1000)} kpx),` +
+      ` imgui ${sp.imgui_ms.toFixed(1)} ms, gl ${sp.gl_ms.toFixed(1)} ms, raster+finish ${sp.finish_ms.toFixed(1)} ms,` +
+      ` copy+diff ${sp.copy_ms.toFixed(1)} ms; a button waited ${sp.input_wait_ms.toFixed(1)} ms for its frame` +
       (r.lost ? ` | ${r.lost} clicks showed nothing within 15 s` : ''));
   }
 } finally {

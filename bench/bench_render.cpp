@@ -3,6 +3,10 @@
 //                       lines in one plot, the mouse dragging (panning) every frame, then the
 //                       capture a VNC host would do. Target <= 30 ms.
 //   BM_PlotFrameNoCapture  the same without the read-back.
+//   BM_SmallChange/partial:1|0  the 10,000-point plot in one window and a button in another; the
+//                       mouse goes on and off the button (its highlight is all that changes):
+//                       Frame + Capture with partial redraw (only the button's window is drawn,
+//                       render/draw_damage.h) against every frame drawn whole.
 //   BM_ColdStartShot    the whole `qscope shot` process (start, context, font, shaders, one
 //                       1600x1000 gallery PNG, exit). Target <= 1.5 s.
 // Run: build-render/qscope_bench_render --benchmark_repetitions=5
@@ -105,6 +109,47 @@ void BM_PlotFrameNoCapture(benchmark::State& bench) { PlotFrame(bench, false); }
 // The same frame without series: the fixed cost (clear, window, axes, read-back).
 void BM_EmptyPlotFrame(benchmark::State& bench) { PlotFrame(bench, true, true); }
 
+void BM_SmallChange(benchmark::State& bench) {
+  render::FrameDriverOptions o;
+  o.width = 1600;
+  o.height = 1000;
+  o.partial_redraw = bench.range(0) != 0;
+  render::FrameDriver driver(o);
+  plot::PlotContext plots(plot::HeatmapTexturesOf<render::HeatmapTexture>());
+  const plot::ScopedPlotContext current(&plots);
+  const plot::PlotSpec spec = BenchSpec();
+  plot::PlotState state;
+  auto draw = [&] {
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(1200, 1000));
+    ImGui::Begin("plot", nullptr, ImGuiWindowFlags_NoDecoration);
+    plot::DrawPlot("plot", spec, &state);
+    ImGui::End();
+    ImGui::SetNextWindowPos(ImVec2(1200, 0));
+    ImGui::SetNextWindowSize(ImVec2(400, 1000));
+    ImGui::Begin("controls", nullptr, ImGuiWindowFlags_NoDecoration);
+    ImGui::Button("a button", ImVec2(200, 40));
+    ImGui::End();
+  };
+  driver.Settle(draw, 3);
+  int k = 0;
+  const double cpu0 = ProcessCpuSeconds();
+  const long long pixels0 = driver.timings().pixels_drawn;
+  for (auto _ : bench) {
+    // on the button, then beside it (inside the same window)
+    driver.input().Push(render::InputEvent::MouseMove(1300.0f, k % 2 ? 30.0f : 500.0f));
+    ++k;
+    driver.Frame(draw);
+    benchmark::DoNotOptimize(driver.Capture());
+  }
+  bench.counters["process_cpu_ms"] = benchmark::Counter(1e3 * (ProcessCpuSeconds() - cpu0) /
+                                                        static_cast<double>(bench.iterations()));
+  bench.counters["kpx_drawn"] =
+      benchmark::Counter(static_cast<double>(driver.timings().pixels_drawn - pixels0) / 1e3 /
+                         static_cast<double>(bench.iterations()));
+  bench.SetLabel(o.partial_redraw ? "partial redraw" : "every frame whole");
+}
+
 // The cold start of a whole `qscope shot` process rendering one 1600x1000 gallery PNG.
 void BM_ColdStartShot(benchmark::State& bench) {
   char dir_tmpl[] = "/tmp/qscope_bench_render_XXXXXX";
@@ -134,5 +179,12 @@ void BM_ColdStartShot(benchmark::State& bench) {
 BENCHMARK(BM_PlotFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_PlotFrameNoCapture)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_EmptyPlotFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_SmallChange)
+    ->Arg(1)
+    ->Arg(0)
+    ->ArgName("partial")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
 BENCHMARK(BM_ColdStartShot)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 BENCHMARK_MAIN();

@@ -53,8 +53,9 @@ void DrawLegend(ImDrawList* dl, const PlotSpec& spec, const PlotState& st, const
 
 // ---- axes ----
 
-void DrawAxes(ImDrawList* dl, const PlotSpec& spec, const PlotLayout& L, ImFont* title_font,
-              float scale) {
+TitleShown DrawAxes(ImDrawList* dl, const PlotSpec& spec, const PlotLayout& L, ImFont* title_font,
+                    float scale) {
+  TitleShown shown;
   const ImU32 ink = IM_COL32(30, 30, 30, 255);
   const float fs = L.font_px;
   const float thin = AxisLineWidth(scale);
@@ -99,12 +100,21 @@ void DrawAxes(ImDrawList* dl, const PlotSpec& spec, const PlotLayout& L, ImFont*
   if (!spec.title.empty()) {
     ImFont* f = title_font ? title_font : ImGui::GetFont();
     const float tfs = std::round(1.3f * fs);
-    const ImVec2 sz = f->CalcTextSizeA(tfs, FLT_MAX, 0, spec.title.c_str());
-    dl->AddText(
-        f, tfs,
-        ImVec2(std::round((L.plot_x0 + L.plot_x1 - sz.x) / 2), L.y0 + std::round(0.5f * fs)), ink,
-        spec.title.c_str());
+    const auto width = [&](const std::string& t) {
+      return f->CalcTextSizeA(tfs, FLT_MAX, 0, t.c_str()).x;
+    };
+    // centred on the data area, inside the whole plot's width
+    const float pad = std::round(0.5f * fs);
+    const std::string title = EllipsizeText(spec.title, L.x1 - L.x0 - 2 * pad, width);
+    shown.shortened = title != spec.title;
+    const ImVec2 sz = f->CalcTextSizeA(tfs, FLT_MAX, 0, title.c_str());
+    const float x = std::clamp(std::round((L.plot_x0 + L.plot_x1 - sz.x) / 2), L.x0 + pad,
+                               std::max(L.x0 + pad, L.x1 - pad - sz.x));
+    shown.min = ImVec2(x, L.y0 + std::round(0.5f * fs));
+    shown.max = ImVec2(x + sz.x, shown.min.y + sz.y);
+    dl->AddText(f, tfs, shown.min, ink, title.c_str());
   }
+  return shown;
 }
 
 // ---- colour bar ----

@@ -1,6 +1,7 @@
 #include "plot/plot_layout.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <set>
 
@@ -89,64 +90,141 @@ LegendLayout LegendShape(const PlotSpec& spec, float font_px, const MeasureText&
 
 }  // namespace
 
-int CountCovered(const PlotSpec& spec, const std::set<std::string>& hidden, const PlotLayout& L,
-                 float x0, float y0, float x1, float y1) {
-  int n = 0;
-  auto inside = [&](double px, double py) { return px >= x0 && px <= x1 && py >= y0 && py <= y1; };
-  for (const Series& s : spec.series) {
-    if (!s.name.empty() && hidden.count(s.name)) continue;
-    const AxisMap& ym = YMapOf(L, s);
-    switch (s.kind) {
-      case SeriesKind::kLine:
-      case SeriesKind::kScatter:
-      case SeriesKind::kBand: {
-        const size_t m = std::min(s.x.size(), s.y.size());
-        double pxp = NAN, pyp = NAN;
-        for (size_t i = 0; i < m; ++i) {
-          const double px = L.xm.ToPixel(s.x[i]), py = ym.ToPixel(s.y[i]);
-          if (inside(px, py)) ++n;
-          if (s.kind == SeriesKind::kBand && i < s.y2.size() && inside(px, ym.ToPixel(s.y2[i])))
-            ++n;
-          if (s.kind == SeriesKind::kLine && std::isfinite(pxp) && std::isfinite(px) &&
-              std::isfinite(pyp) && std::isfinite(py) &&
-              SegmentHitsRect(pxp, pyp, px, py, x0, y0, x1, y1))
-            ++n;
-          pxp = px;
-          pyp = py;
+namespace {
+
+// The visible series in pixels, projected once, for counting what a legend would cover at each
+// of the spots tried (the count as CountCovered defines it).
+class CoverageCounter {
+ public:
+  CoverageCounter(const PlotSpec& spec, const std::set<std::string>& hidden, const PlotLayout& L) {
+    for (const Series& s : spec.series) {
+      if (!s.name.empty() && hidden.count(s.name)) continue;
+      const AxisMap& ym = YMapOf(L, s);
+      switch (s.kind) {
+        case SeriesKind::kLine:
+        case SeriesKind::kScatter:
+        case SeriesKind::kBand: {
+          Points p;
+          p.line = s.kind == SeriesKind::kLine;
+          const size_t m = std::min(s.x.size(), s.y.size());
+          p.px.resize(m);
+          p.py.resize(m);
+          for (size_t i = 0; i < m; ++i) {
+            p.px[i] = L.xm.ToPixel(s.x[i]);
+            p.py[i] = ym.ToPixel(s.y[i]);
+          }
+          if (s.kind == SeriesKind::kBand) {
+            for (size_t i = 0; i < std::min(m, s.y2.size()); ++i)
+              p.band.push_back({p.px[i], ym.ToPixel(s.y2[i])});
+          }
+          points_.push_back(std::move(p));
+          break;
         }
-        break;
+        case SeriesKind::kBoxes:
+          for (size_t g = 0; g < std::min(s.x.size(), s.groups.size()); ++g) {
+            const BoxStats b = ComputeBoxStats(s.groups[g]);
+            if (b.count == 0) continue;
+            const double xa = L.xm.ToPixel(s.x[g] - s.box_width / 2),
+                         xb = L.xm.ToPixel(s.x[g] + s.box_width / 2);
+            boxes_.push_back({xa, ym.ToPixel(b.whisker_lo), xb, ym.ToPixel(b.whisker_hi)});
+            for (double o : b.outliers) outliers_.push_back({L.xm.ToPixel(s.x[g]), ym.ToPixel(o)});
+          }
+          break;
+        case SeriesKind::kHLine:
+          hlines_.push_back(ym.ToPixel(s.value));
+          break;
+        case SeriesKind::kVLine:
+          vlines_.push_back(L.xm.ToPixel(s.value));
+          break;
+        case SeriesKind::kHeatmap:
+          break;  // fills the area: every place is as bad
       }
-      case SeriesKind::kBoxes:
-        for (size_t g = 0; g < std::min(s.x.size(), s.groups.size()); ++g) {
-          const BoxStats b = ComputeBoxStats(s.groups[g]);
-          if (b.count == 0) continue;
-          const double xa = L.xm.ToPixel(s.x[g] - s.box_width / 2),
-                       xb = L.xm.ToPixel(s.x[g] + s.box_width / 2);
-          // the box and whiskers count as several points each
-          if (SegmentHitsRect(xa, ym.ToPixel(b.whisker_lo), xb, ym.ToPixel(b.whisker_hi), x0, y0,
-                              x1, y1) ||
-              SegmentHitsRect(xa, ym.ToPixel(b.whisker_hi), xb, ym.ToPixel(b.whisker_lo), x0, y0,
-                              x1, y1))
-            n += 5;
-          for (double o : b.outliers)
-            if (inside(L.xm.ToPixel(s.x[g]), ym.ToPixel(o))) ++n;
-        }
-        break;
-      case SeriesKind::kHLine: {
-        const double py = ym.ToPixel(s.value);
-        if (py >= y0 && py <= y1) n += 3;
-        break;
-      }
-      case SeriesKind::kVLine: {
-        const double px = L.xm.ToPixel(s.value);
-        if (px >= x0 && px <= x1) n += 3;
-        break;
-      }
-      case SeriesKind::kHeatmap:
-        break;  // fills the area: every place is as bad
     }
   }
-  return n;
+
+  int Count(float x0, float y0, float x1, float y1) const {
+    int n = 0;
+    auto inside = [&](double px, double py) {
+      return px >= x0 && px <= x1 && py >= y0 && py <= y1;
+    };
+    // a segment whose box misses the rectangle cannot touch it (the clipping test would say so)
+    auto hits = [&](double ax, double ay, double bx, double by) {
+      if (std::max(ax, bx) < x0 || std::min(ax, bx) > x1 || std::max(ay, by) < y0 ||
+          std::min(ay, by) > y1)
+        return false;
+      return SegmentHitsRect(ax, ay, bx, by, x0, y0, x1, y1);
+    };
+    for (const Points& p : points_) {
+      for (size_t i = 0; i < p.px.size(); ++i) {
+        if (inside(p.px[i], p.py[i])) ++n;
+        if (p.line && i > 0 && std::isfinite(p.px[i - 1]) && std::isfinite(p.px[i]) &&
+            std::isfinite(p.py[i - 1]) && std::isfinite(p.py[i]) &&
+            hits(p.px[i - 1], p.py[i - 1], p.px[i], p.py[i]))
+          ++n;
+      }
+      for (const auto& [bx, by] : p.band)
+        if (inside(bx, by)) ++n;
+    }
+    for (const auto& b : boxes_) {
+      // the box and whiskers count as several points each
+      if (SegmentHitsRect(b[0], b[1], b[2], b[3], x0, y0, x1, y1) ||
+          SegmentHitsRect(b[0], b[3], b[2], b[1], x0, y0, x1, y1))
+        n += 5;
+    }
+    for (const auto& [ox, oy] : outliers_)
+      if (inside(ox, oy)) ++n;
+    for (double py : hlines_)
+      if (py >= y0 && py <= y1) n += 3;
+    for (double px : vlines_)
+      if (px >= x0 && px <= x1) n += 3;
+    return n;
+  }
+
+ private:
+  struct Points {
+    bool line = false;
+    std::vector<double> px, py;
+    std::vector<std::pair<double, double>> band;  // the band's second edge
+  };
+  std::vector<Points> points_;
+  std::vector<std::array<double, 4>> boxes_;  // whisker low corner, whisker high corner
+  std::vector<std::pair<double, double>> outliers_;
+  std::vector<double> hlines_, vlines_;
+};
+
+}  // namespace
+
+std::string EllipsizeText(const std::string& text, float max_width, const MeasureText& measure) {
+  if (measure(text) <= max_width) return text;
+  const std::string dots = "...";
+  if (measure(dots) > max_width) return "";
+  // the longest prefix (whole UTF-8 characters) that fits with the dots: widths grow with the
+  // prefix, so bisect over the character boundaries
+  std::vector<size_t> cuts;
+  for (size_t i = 1; i < text.size(); ++i)
+    if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) cuts.push_back(i);
+  size_t lo = 0, hi = cuts.size();  // cuts[0, lo) fit; cuts[hi, ...) do not
+  while (lo < hi) {
+    const size_t mid = (lo + hi) / 2;
+    if (measure(text.substr(0, cuts[mid]) + dots) <= max_width) {
+      lo = mid + 1;
+    } else {
+      hi = mid;
+    }
+  }
+  if (lo == 0) return dots;
+  std::string prefix = text.substr(0, cuts[lo - 1]);
+  const size_t space = prefix.find_last_of(' ');
+  if (space != std::string::npos && space >= prefix.size() / 2) prefix.resize(space);
+  while (!prefix.empty() && (prefix.back() == ' ' || prefix.back() == ',' || prefix.back() == ':' ||
+                             prefix.back() == '(' || prefix.back() == '-'))
+    prefix.pop_back();
+  return prefix + dots;
+}
+
+int CountCovered(const PlotSpec& spec, const std::set<std::string>& hidden, const PlotLayout& L,
+                 float x0, float y0, float x1, float y1) {
+  return CoverageCounter(spec, hidden, L).Count(x0, y0, x1, y1);
 }
 
 HoverReadout ComputeHoverReadout(const PlotSpec& spec, const std::set<std::string>& hidden,
@@ -327,8 +405,9 @@ PlotLayout LayoutWithLegend(const PlotSpec& spec, const PlotState& state, float 
           break;
       }
       int best = -1;
+      const CoverageCounter counter(spec, state.hidden, L);
       for (const auto& [sx, sy] : spots) {
-        const int covered = CountCovered(spec, state.hidden, L, sx, sy, sx + w, sy + h);
+        const int covered = counter.Count(sx, sy, sx + w, sy + h);
         if (best < 0 || covered < best) {
           best = covered;
           L.legend = LegendAt(legend_shape, sx, sy);
@@ -352,6 +431,10 @@ PlotLayout ComputePlotLayout(const PlotSpec& spec, const PlotState& state, float
   if (!fits) {
     PlotLayout out = LayoutWithLegend(spec, state, x0, y0, x1, y1, font_px, measure, true, &fits);
     if (out.plot_x1 - out.plot_x0 >= 0.5f * (L.plot_x1 - L.plot_x0)) L = std::move(out);
+  } else if (spec.legend_place == LegendPlace::kBestOrOutside && L.legend.shown &&
+             L.legend.covered_points > 0) {
+    PlotLayout out = LayoutWithLegend(spec, state, x0, y0, x1, y1, font_px, measure, true, &fits);
+    if (out.plot_x1 - out.plot_x0 >= 0.6f * (L.plot_x1 - L.plot_x0)) L = std::move(out);
   }
   return L;
 }

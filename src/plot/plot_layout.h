@@ -53,6 +53,9 @@ struct PlotLayout {
   float colorbar_x0 = 0, colorbar_x1 = 0;
   AxisMap colorbar_map;  // colour value -> pixel (vertical)
   std::vector<Tick> colorbar_ticks;
+  // the title as the widget drew it (its box; shortened with "..." to fit): set by DrawPlot
+  float title_x0 = 0, title_y0 = 0, title_x1 = 0, title_y1 = 0;
+  bool title_shortened = false;
 };
 
 // The layout of `spec` shown with `state` (its limits, hidden series and legend toggle) in the
@@ -94,6 +97,11 @@ HoverReadout ComputeHoverReadout(const PlotSpec& spec, const std::set<std::strin
 // (the "badness" of a legend position, as matplotlib's loc="best").
 int CountCovered(const PlotSpec& spec, const std::set<std::string>& hidden, const PlotLayout& L,
                  float x0, float y0, float x1, float y1);
+
+// `text` shortened to fit `max_width` (as `measure` measures it) with "..." at the end, cut after
+// a word when that keeps at least half of what fits; `text` itself when it fits, "" when not
+// even "..." fits.
+std::string EllipsizeText(const std::string& text, float max_width, const MeasureText& measure);
 
 // Every axis shows at least this many labelled ticks (a valid, finite range).
 constexpr int kMinTicks = 3;

@@ -398,16 +398,24 @@ PlotResult DrawPlot(const char* id, const PlotSpec& spec, PlotState* st, ImVec2 
 
   ImDrawList* dl = ImGui::GetWindowDrawList();
   DrawDataArea(dl, spec, f, *st, in, memory, &res);
-  DrawAxes(dl, spec, f.layout, f.title_font, f.scale);
+  const TitleShown title = DrawAxes(dl, spec, f.layout, f.title_font, f.scale);
   DrawColorbar(dl, spec, f.layout, f.id, memory);
   DrawLegend(dl, spec, *st, f.layout, f.scale);
   if (f.hovered && st->crosshair && in.mode == DragMode::kNone) {
     DrawHoverTooltip(dl, spec, f, res);
+  } else if (title.shortened && in.mode == DragMode::kNone && ImGui::IsWindowHovered() &&
+             ImGui::IsMouseHoveringRect(title.min, title.max)) {
+    ImGui::SetTooltip("%s", spec.title.c_str());  // the whole title
   }
   ImGui::SetCursorScreenPos(f.pos);
   ImGui::Dummy(f.size);
   ImGui::PopID();
   res.layout = f.layout;
+  res.layout.title_x0 = title.min.x;
+  res.layout.title_y0 = title.min.y;
+  res.layout.title_x1 = title.max.x;
+  res.layout.title_y1 = title.max.y;
+  res.layout.title_shortened = title.shortened;
   return res;
 }
 

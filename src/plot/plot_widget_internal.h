@@ -72,10 +72,16 @@ void DrawSeries(ImDrawList* dl, const PlotSpec& spec, const PlotState& st, const
 // The legend of the layout (L.legend); `scale` as for DrawSeries.
 void DrawLegend(ImDrawList* dl, const PlotSpec& spec, const PlotState& st, const PlotLayout& L,
                 float scale);
+// Where the title went, and whether it had to be shortened to fit the plot's width (the widget
+// then shows it whole on hover).
+struct TitleShown {
+  bool shortened = false;
+  ImVec2 min, max;  // its box (pixels)
+};
 // Frame, ticks, tick labels, axis labels (both y axes) and the title (in `title_font` when not
-// null).
-void DrawAxes(ImDrawList* dl, const PlotSpec& spec, const PlotLayout& L, ImFont* title_font,
-              float scale);
+// null; shortened with "..." when wider than the plot).
+TitleShown DrawAxes(ImDrawList* dl, const PlotSpec& spec, const PlotLayout& L, ImFont* title_font,
+                    float scale);
 // Frame, tick, grid and legend-box lines: 0.6 units, at least a pixel.
 float AxisLineWidth(float scale);
 void DrawColorbar(ImDrawList* dl, const PlotSpec& spec, const PlotLayout& L, ImGuiID id,

@@ -15,6 +15,7 @@ target_include_directories(qscope_imgui_backend PRIVATE ${PROJECT_SOURCE_DIR}/sr
 target_link_libraries(qscope_imgui_backend PUBLIC PkgConfig::QSCOPE_IMGUI PkgConfig::QSCOPE_OSMESA)
 
 add_library(qscope_render STATIC
+  draw_damage.cpp
   frame_driver.cpp
   heatmap_texture.cpp
   image.cpp

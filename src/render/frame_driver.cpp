@@ -6,12 +6,14 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <vector>
 
+#include "render/draw_damage.h"
 #include "render/gl.h"
 #include "render/paths.h"
 
@@ -49,7 +51,7 @@ struct FrameDriver::Impl {
   FrameDriverOptions options;
   uint64_t context_id = g_next_context_id++;
   OSMesaContext context = nullptr;
-  std::vector<uint8_t> buffer;  // OSMesa's colour buffer, rows bottom-up
+  std::vector<uint8_t> buffer;  // OSMesa's colour buffer, rows top-down (OSMESA_Y_UP 0)
   int width = 0, height = 0;
   float scale = 0;
   std::string font_path;
@@ -60,6 +62,9 @@ struct FrameDriver::Impl {
   bool mouse_down[5] = {};
   bool clear_focus = false;  // a kFocusClear event: drop the focus in the next frame
   ImVec2 mouse_pos{-FLT_MAX, -FLT_MAX};
+  DrawDamage damage;
+  std::vector<PixelRect> undelivered;  // drawn since the last Capture (the frames' damage)
+  FrameTimings timings;
 
   // Makes this driver's GL and ImGui contexts current (several drivers may coexist).
   void MakeCurrent() {
@@ -67,6 +72,7 @@ struct FrameDriver::Impl {
       throw RenderError("OSMesaMakeCurrent failed for " + std::to_string(width) + "x" +
                         std::to_string(height));
     }
+    OSMesaPixelStore(OSMESA_Y_UP, 0);  // rows top-down in `buffer`, as RgbaImage has them
     t_current_context_id = context_id;
     if (imgui) ImGui::SetCurrentContext(imgui);
   }
@@ -111,6 +117,7 @@ struct FrameDriver::Impl {
       }
     }
     frames_owed = std::max(frames_owed.load(), 2);
+    damage.Invalidate();
   }
 
   void Apply(const InputEvent& e) {
@@ -234,8 +241,16 @@ FrameDriver::~FrameDriver() {
   if (t_current_context_id == d.context_id) t_current_context_id = 0;
 }
 
+namespace {
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+}  // namespace
+
 void FrameDriver::Frame(const std::function<void()>& draw) {
   Impl& d = *impl_;
+  const auto start = Clock::now();
   d.MakeCurrent();
   const std::vector<InputEvent> events = input_.PopFrame();
   for (const InputEvent& e : events) d.Apply(e);
@@ -252,11 +267,34 @@ void FrameDriver::Frame(const std::function<void()>& draw) {
   }
   if (draw) draw();
   ImGui::Render();
-  glViewport(0, 0, d.width, d.height);
-  const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
-  glClearColor(bg.x, bg.y, bg.z, 1.0f);  // alpha 1: PNGs must be opaque
-  glClear(GL_COLOR_BUFFER_BIT);
-  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  ImDrawData* draw_data = ImGui::GetDrawData();
+  // only what changed is drawn: the rest of the buffer still holds the previous frame
+  const PixelRect all{0, 0, d.width, d.height};
+  std::vector<PixelRect> rects = d.damage.Update(*draw_data, d.width, d.height);
+  if (!d.options.partial_redraw) rects = {all};
+  d.timings.imgui_ms += MsSince(start);
+  if (!rects.empty()) {
+    const auto gl_start = Clock::now();
+    glViewport(0, 0, d.width, d.height);
+    glEnable(GL_SCISSOR_TEST);
+    const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
+    glClearColor(bg.x, bg.y, bg.z, 1.0f);  // alpha 1: PNGs must be opaque
+    for (const PixelRect& r : rects) {
+      glScissor(r.x0, d.height - r.y1, r.x1 - r.x0, r.y1 - r.y0);  // GL rows are bottom-up
+      glClear(GL_COLOR_BUFFER_BIT);
+      d.timings.pixels_drawn += static_cast<long long>(r.x1 - r.x0) * (r.y1 - r.y0);
+      d.undelivered.push_back(r);
+    }
+    if (!(rects.size() == 1 && rects[0].x0 == 0 && rects[0].y0 == 0 && rects[0].x1 == d.width &&
+          rects[0].y1 == d.height)) {
+      DrawDamage::ClipTo(draw_data, rects, d.width, d.height);
+    }
+    ImGui_ImplOpenGL3_RenderDrawData(draw_data);
+    glDisable(GL_SCISSOR_TEST);
+    ++d.timings.frames_drawn;
+    d.timings.gl_ms += MsSince(gl_start);
+  }
+  ++d.timings.frames;
   ++d.frames;
   if (d.frames_owed > 0) --d.frames_owed;
 }
@@ -268,19 +306,55 @@ void FrameDriver::Settle(const std::function<void()>& draw, int frames) {
 
 bool FrameDriver::Capture() {
   Impl& d = *impl_;
-  d.MakeCurrent();
-  glFinish();
-  std::swap(previous_, image_);
-  image_.width = d.width;
-  image_.height = d.height;
-  image_.pixels.resize(d.buffer.size());
-  const size_t row = static_cast<size_t>(d.width) * 4;
-  for (int y = 0; y < d.height; ++y) {
-    std::memcpy(&image_.pixels[y * row], &d.buffer[(d.height - 1 - y) * row], row);
+  const bool resized = image_.width != d.width || image_.height != d.height;
+  if (resized) {
+    image_.width = d.width;
+    image_.height = d.height;
+    image_.pixels.assign(d.buffer.size(), 0);
+    d.undelivered = {{0, 0, d.width, d.height}};
   }
-  for (size_t i = 3; i < image_.pixels.size(); i += 4) image_.pixels[i] = 255;
-  changed_rect_ = ChangedRect(previous_, image_);
-  return !changed_rect_.Empty();
+  changed_rect_ = {};
+  if (d.undelivered.empty()) return false;  // nothing drawn since: no need to wait for GL
+  std::vector<PixelRect> rects;
+  rects.swap(d.undelivered);
+  if (rects.size() > 1) rects = MergeRects(std::move(rects), kMaxDamageRects);
+  d.MakeCurrent();
+  const auto start = Clock::now();
+  glFinish();
+  d.timings.finish_ms += MsSince(start);
+  const auto copy_start = Clock::now();
+  // copy what was drawn, alpha forced to 255, noting the bounds of what differs
+  const auto* src = reinterpret_cast<const uint32_t*>(d.buffer.data());
+  auto* dst = reinterpret_cast<uint32_t*>(image_.pixels.data());
+  uint32_t opaque = 0;
+  std::memset(reinterpret_cast<uint8_t*>(&opaque) + 3, 0xff, 1);  // the A byte of RGBA
+  PixelRect changed{d.width, d.height, 0, 0};
+  for (const PixelRect& r : rects) {
+    for (int y = r.y0; y < r.y1; ++y) {
+      const uint32_t* s = src + static_cast<size_t>(y) * d.width;
+      uint32_t* t = dst + static_cast<size_t>(y) * d.width;
+      int lo = -1, hi = -1;
+      for (int x = r.x0; x < r.x1; ++x) {
+        const uint32_t v = s[x] | opaque;
+        if (v != t[x]) {
+          t[x] = v;
+          if (lo < 0) lo = x;
+          hi = x;
+        }
+      }
+      if (lo >= 0) {
+        changed.x0 = std::min(changed.x0, lo);
+        changed.x1 = std::max(changed.x1, hi + 1);
+        changed.y0 = std::min(changed.y0, y);
+        changed.y1 = std::max(changed.y1, y + 1);
+      }
+    }
+  }
+  if (resized) changed = {0, 0, d.width, d.height};
+  d.timings.copy_ms += MsSince(copy_start);
+  if (changed.Empty()) return false;
+  changed_rect_ = changed;
+  return true;
 }
 
 void FrameDriver::Screenshot(const std::function<void()>& draw, const std::string& png_path,
@@ -303,6 +377,7 @@ void FrameDriver::Resize(int width, int height) {
 }
 int FrameDriver::width() const { return impl_->width; }
 int FrameDriver::height() const { return impl_->height; }
+const FrameTimings& FrameDriver::timings() const { return impl_->timings; }
 float FrameDriver::ui_scale() const { return impl_->scale; }
 void* FrameDriver::title_font() const { return impl_->title_font; }
 long FrameDriver::frame_count() const { return impl_->frames; }

@@ -38,6 +38,20 @@ struct FrameDriverOptions {
   float min_font_px = 0;          // the font never gets smaller (kUiMinFontPx for a UI; 0: none)
   std::string font_path;          // empty: FindFont() (Debian DejaVu, then assets/)
   bool dark_style = false;        // ImGui dark colours; default light (paper-like)
+  // Draw only where the draw data changed (DrawDamage); false: every frame whole (the
+  // reference the partial frames are tested against).
+  bool partial_redraw = true;
+};
+
+// Where a driver's time went, cumulative since it was made (milliseconds of wall time).
+struct FrameTimings {
+  long frames = 0;             // Frame() calls
+  long frames_drawn = 0;       // of them, frames that drew (damage not empty)
+  long long pixels_drawn = 0;  // the area of their damage rectangles
+  double imgui_ms = 0;         // input, NewFrame, the app's draw, Render, the damage compare
+  double gl_ms = 0;            // GL calls: clear and the backend's draw calls (llvmpipe queues)
+  double finish_ms = 0;        // glFinish in Capture: llvmpipe rasterising, OSMesa's copy out
+  double copy_ms = 0;          // Capture's copy of the drawn rectangle and its diff
 };
 
 // The smallest legible type of an interactive UI (the explorer in a browser, its screenshots):
@@ -79,9 +93,10 @@ class FrameDriver {
   // enough for a still scene), then captures.
   void Settle(const std::function<void()>& draw, int frames = 3);
 
-  // Reads the current frame into image(): rows flipped to top-down, alpha forced to 255.
-  // Returns true when the pixels differ from the previous capture (always true the first
-  // time or after a resize); changed_rect() then bounds the difference.
+  // Reads the current frame into image(): top-down, alpha forced to 255. Returns true when the
+  // pixels differ from the previous capture (always true the first time or after a resize);
+  // changed_rect() then bounds the difference. Only what frames drew since the previous
+  // capture is read (nothing at all when they drew nothing).
   bool Capture();
   const RgbaImage& image() const { return image_; }
   PixelRect changed_rect() const { return changed_rect_; }
@@ -100,6 +115,7 @@ class FrameDriver {
   void Resize(int width, int height);
   int width() const;
   int height() const;
+  const FrameTimings& timings() const;
   float ui_scale() const;  // UiScaleForSize of the current size
   // The large font (1.3x) for plot titles at the current scale, as ImFont* (void* keeps imgui.h
   // out of this header); the regular font is ImGui's default.
@@ -114,7 +130,6 @@ class FrameDriver {
   std::unique_ptr<Impl> impl_;
   InputQueue input_;
   RgbaImage image_;
-  RgbaImage previous_;
   PixelRect changed_rect_;
 };
 

@@ -5,6 +5,7 @@
 #include <map>
 #include <memory>
 
+#include "render/draw_damage.h"
 #include "render/frame_driver.h"
 #include "render/gl.h"
 #include "render/shader.h"
@@ -118,6 +119,7 @@ void HeatmapTexture::Update(const std::vector<float>& values, int nx, int ny, do
   if (scissor) glEnable(GL_SCISSOR_TEST);
   nx_ = nx;
   ny_ = ny;
+  NoteTextureContentChanged(texture_id());  // new pixels under the same texture name
 }
 
 void* HeatmapTexture::texture_id() const {

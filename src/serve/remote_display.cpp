@@ -158,7 +158,10 @@ struct RemoteDisplay::Impl : ViewerGate {
 
   std::atomic<long> frames_rendered{0}, updates_marked{0}, clients_accepted{0}, input_events{0},
       input_dropped{0}, resizes{0}, render_us{0}, capture_us{0}, login_failures{0},
-      login_backoff_refusals{0}, handshake_timeouts{0}, rects_marked{0};
+      login_backoff_refusals{0}, handshake_timeouts{0}, rects_marked{0}, input_wait_us{0},
+      button_events{0};
+  // when the oldest button change not yet taken by a frame was pushed (0: none waiting)
+  std::atomic<long long> button_pushed_ns{0};
   std::atomic<long long> pixels_marked{0};
   mutable std::mutex viewers_mutex;
   int viewers = 0;  // places taken (relays running)
@@ -188,6 +191,13 @@ struct RemoteDisplay::Impl : ViewerGate {
     if (!d) return;
     d->input().Push(e);
     ++input_events;
+    if (e.type == InputEvent::Type::kMouseButton) {
+      long long expected = 0;
+      button_pushed_ns.compare_exchange_strong(
+          expected,
+          std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+              .count());
+    }
   }
 
   // ---- the view's files (front threads ask, the render thread answers) ---------------------
@@ -230,10 +240,20 @@ struct RemoteDisplay::Impl : ViewerGate {
       }
       files.push_back(std::move(png));
       // the server's counters (for the latency benchmark's breakdown)
+      const render::FrameTimings t =
+          driver.load() ? driver.load()->timings() : render::FrameTimings{};
       const nlohmann::json counters = {
           {"frames_rendered", frames_rendered.load()},
           {"render_ms", render_us.load() / 1000.0},
           {"capture_ms", capture_us.load() / 1000.0},
+          {"input_wait_ms", input_wait_us.load() / 1000.0},
+          {"button_events", button_events.load()},
+          {"frames_drawn", t.frames_drawn},
+          {"pixels_drawn", t.pixels_drawn},
+          {"imgui_ms", t.imgui_ms},
+          {"gl_ms", t.gl_ms},
+          {"finish_ms", t.finish_ms},
+          {"copy_ms", t.copy_ms},
           {"updates_marked", updates_marked.load()},
           {"rects_marked", rects_marked.load()},
           {"pixels_marked", pixels_marked.load()},
@@ -832,6 +852,15 @@ void RemoteDisplay::Run() {
       }
     }
     last_frame = Clock::now();
+    if (const long long pushed = d.button_pushed_ns.exchange(0)) {
+      // how long the oldest waiting button change waited for this frame (the frame before
+      // it, still running, or the pacing)
+      const long long now_ns =
+          std::chrono::duration_cast<std::chrono::nanoseconds>(last_frame.time_since_epoch())
+              .count();
+      d.input_wait_us += static_cast<long>((now_ns - pushed) / 1000);
+      ++d.button_events;
+    }
     driver.Frame(draw);
     const auto rendered = Clock::now();
     ++d.frames_rendered;

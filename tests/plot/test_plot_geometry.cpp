@@ -290,6 +290,30 @@ TEST_CASE("the legend goes where it covers the fewest data points, or outside", 
   CHECK(out.legend.x1 <= 800);
   CHECK(out.plot_x1 < L.plot_x1);
 
+  // kBestOrOutside: inside where a spot covers nothing (as kBest), outside when every spot
+  // inside would cover data (a grid of dots over the whole area)
+  spec.legend_place = LegendPlace::kBestOrOutside;
+  const PlotLayout best_or_out = ComputePlotLayout(spec, st, 0, 0, 800, 500, 16, Measure8);
+  CHECK(best_or_out.legend.x0 == L.legend.x0);
+  CHECK(best_or_out.legend.y0 == L.legend.y0);
+  PlotSpec crowded = spec;
+  Series grid = MakeSeries(SeriesKind::kScatter, "grid", CycleColor(2));
+  for (int i = 0; i <= 40; ++i) {
+    for (int j = 0; j <= 40; ++j) {
+      grid.x.push_back(i / 40.0);
+      grid.y.push_back(j / 40.0);
+    }
+  }
+  crowded.series.push_back(grid);
+  crowded.legend_place = LegendPlace::kBest;
+  const PlotLayout crowded_in = ComputePlotLayout(crowded, st, 0, 0, 800, 500, 16, Measure8);
+  CHECK(crowded_in.legend.covered_points > 0);
+  CHECK(crowded_in.legend.x1 <= crowded_in.plot_x1);
+  crowded.legend_place = LegendPlace::kBestOrOutside;
+  const PlotLayout crowded_out = ComputePlotLayout(crowded, st, 0, 0, 800, 500, 16, Measure8);
+  CHECK(crowded_out.legend.x0 > crowded_out.plot_x1);
+  CHECK(crowded_out.legend.covered_points == 0);
+
   // a legend taller than the data area goes outside too (room is left for the data)
   spec.legend_place = LegendPlace::kBest;
   spec.series[0].name = std::string(30, 'n');
@@ -377,4 +401,29 @@ TEST_CASE("the hover readout lists every series at the nearest point's x", "[plo
   CHECK_FALSE(
       ComputeHoverReadout(spec, st.hidden, L, L.xm.ToPixel(0.95), L.ym.ToPixel(9.9) + 200, 20)
           .found);
+}
+
+TEST_CASE("EllipsizeText: fits, keeps words, marks the cut", "[plot][layout]") {
+  const MeasureText measure = [](const std::string& s) { return 8.0f * s.size(); };
+  const std::string title = "Retrained on the saved targets (boxes over seeds)";
+  CHECK(EllipsizeText(title, 8.0f * title.size(), measure) == title);  // fits exactly
+  for (float w = 24; w < 8.0f * title.size(); w += 8) {
+    const std::string s = EllipsizeText(title, w, measure);
+    INFO(w << ": " << s);
+    CHECK(measure(s) <= w);
+    REQUIRE(s.size() >= 3);
+    CHECK(s.substr(s.size() - 3) == "...");
+    CHECK(title.rfind(s.substr(0, s.size() - 3), 0) == 0);  // a prefix of the title
+  }
+  // a cut after a word when that keeps at least half: "Retrained on the saved..."
+  CHECK(EllipsizeText(title, 8.0f * 28, measure) == "Retrained on the saved...");
+  CHECK(EllipsizeText(title, 8.0f * 2, measure).empty());  // not even the dots
+  // UTF-8 characters stay whole
+  const MeasureText per_char = [](const std::string& s) {
+    float n = 0;
+    for (unsigned char c : s) n += (c & 0xC0) != 0x80 ? 8.0f : 0.0f;
+    return n;
+  };
+  const std::string greek = "\xce\xb8\xce\xb8\xce\xb8\xce\xb8\xce\xb8\xce\xb8";  // six thetas
+  CHECK(EllipsizeText(greek, 8.0f * 5, per_char) == "\xce\xb8\xce\xb8...");
 }

@@ -12,6 +12,7 @@
 //   5. the explorer itself, served by default: the panels fill the canvas at two sizes (all five
 //      reference sizes with --screenshots), two viewers clicking alternately at different
 //      widgets each get what they clicked, the magnifier shows data after an iteration change,
+//      every plot title fits its plot (shortened with "..." when needed),
 //      nothing covers the slice panel's controls, "save" downloads the view (PNG, SVG, CSV,
 //      scene JSON) behind the token.
 //
@@ -190,6 +191,14 @@ async function explorerChecks(explorer) {
     check(g.plots.mag0[3] > 0.85 * h && g.plots.slice[2] > 0.5 * w && g.widgets.play[0] > 0.6 * w,
       `${w}x${h}: the panels fill the canvas (magnifier to ${g.plots.mag0[3]} of ${h}, ` +
       `player at x ${g.widgets.play[0]} of ${w})`);
+    // every plot title inside its plot's width (shortened with "..." when it does not fit)
+    const titles = Object.entries(g.titles || {});
+    const cut = titles.filter(([, t]) => t.box[2] > t.box[0] &&
+      (t.box[0] < t.plot[0] - 0.5 || t.box[2] > t.plot[2] + 0.5));
+    check(titles.length >= 5 && cut.length === 0,
+      `${w}x${h}: all ${titles.length} plot titles fit their plots` +
+      (cut.length ? ` (not: ${cut.map(([n]) => n).join(', ')})` : '') +
+      `, ${titles.filter(([, t]) => t.shortened).length} shortened`);
     return g;
   };
   // colours of the data: blue and orange points of the Q-values

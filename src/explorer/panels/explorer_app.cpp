@@ -156,8 +156,14 @@ std::vector<app::ViewFileText> ExplorerApp::ViewFiles() const {
                             {"plots", nlohmann::json::object()}};
   for (const auto& [name, r] : impl_->session->hit_rects)
     widgets["widgets"][name] = {r.x0, r.y0, r.x1, r.y1};
-  for (const auto& [name, L] : impl_->session->plot_layouts)
+  widgets["titles"] = nlohmann::json::object();
+  for (const auto& [name, L] : impl_->session->plot_layouts) {
     widgets["plots"][name] = {L.plot_x0, L.plot_y0, L.plot_x1, L.plot_y1};
+    // the title's box, the whole plot's box (axes and labels included), shortened or not
+    widgets["titles"][name] = {{"box", {L.title_x0, L.title_y0, L.title_x1, L.title_y1}},
+                               {"plot", {L.x0, L.y0, L.x1, L.y1}},
+                               {"shortened", L.title_shortened}};
+  }
   files.push_back({"widgets.json", "where the widgets and plot areas are (pixels)",
                    "application/json", widgets.dump(2) + "\n"});
   return files;

@@ -96,18 +96,35 @@ std::string DataKey(const ExplorerState& st) {
   return key;
 }
 
-// A new window has no y range yet: fit it to the data once they arrive (and show it on the
-// parent's rectangle).
-void FitYIfNeeded(const SliceView& v, MagnifierLevel* level, plot::PlotState* parent) {
+// The y values a level shows inside its window: the true Q dots, the error band and the nets'
+// curves (a range fitted to the dots alone can leave a net's curve outside the plot).
+std::vector<double> ShownYs(const plot::PlotSpec& spec, const plot::PlotState& ps) {
+  std::vector<double> ys;
+  for (const plot::Series& s : spec.series) {
+    if (!s.name.empty() && ps.hidden.count(s.name)) continue;
+    if (s.kind != plot::SeriesKind::kLine && s.kind != plot::SeriesKind::kScatter &&
+        s.kind != plot::SeriesKind::kBand)
+      continue;
+    for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
+      if (!(s.x[i] >= ps.limits.x.lo && s.x[i] <= ps.limits.x.hi)) continue;
+      ys.push_back(s.y[i]);
+      if (s.kind == plot::SeriesKind::kBand && i < s.y2.size()) ys.push_back(s.y2[i]);
+    }
+  }
+  return ys;
+}
+
+// A new window has no y range yet: fit it to what it shows once the data arrive (and show it on
+// the parent's rectangle).
+void FitYIfNeeded(const SliceView& v, const plot::PlotSpec& spec, MagnifierLevel* level,
+                  plot::PlotState* parent) {
   plot::PlotState* ps = &level->plot;
   if (!level->fit_y || v.stale || v.curves.xs.empty() || v.spec.lo != ps->limits.x.lo ||
       v.spec.hi != ps->limits.x.hi) {
     return;
   }
   level->fit_y = !(v.shown && v.shown->full);  // refit once more when all points are in
-  std::vector<double> ys = v.curves.q_left;
-  ys.insert(ys.end(), v.curves.q_right.begin(), v.curves.q_right.end());
-  ps->limits.y = plot::FitRange(ys, plot::AxisScale::kLinear, 0.08);
+  ps->limits.y = plot::FitRange(ShownYs(spec, *ps), plot::AxisScale::kLinear, 0.08);
   ps->auto_fit = false;
   plot::SyncMagnifier(parent, ps, false, true);
 }
@@ -164,7 +181,6 @@ class MagnifierPanel final : public ExplorerPanel {
     const std::string data_key = DataKey(st);
     if (!data_keys_[k].empty() && data_keys_[k] != data_key) st.magnifiers[k].fit_y = true;
     data_keys_[k] = data_key;
-    FitYIfNeeded(v, &st.magnifiers[k], &parent);
     const bool stochastic = st.policy.kind == PolicyKind::kEpsilonGreedy;
     double player_x = std::numeric_limits<double>::quiet_NaN();
     if (st.player_level == k && st.player_index >= 0 && st.player_index < v.spec.points) {
@@ -180,6 +196,7 @@ class MagnifierPanel final : public ExplorerPanel {
                     v.spec.hi - v.spec.lo, v.spec.points);
       plots_[k] = BuildSlicePlot(st, v, title, stochastic, player_x);
     }
+    FitYIfNeeded(v, plots_[k].spec, &st.magnifiers[k], &parent);
     const float fs = f.font_size;
     ImGui::SetCursorScreenPos(pos);
     ImGui::PushID(k);

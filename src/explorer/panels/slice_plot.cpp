@@ -31,6 +31,8 @@ figures::QSliceFigure BuildSlicePlot(const ExplorerState& s, const SliceView& v,
                                      const std::string& title, bool stochastic, double player_x) {
   figures::QSliceFigure p =
       figures::BuildQSlicePlot(SliceData(s, v, stochastic), title, Look::kScreen);
+  // the dots are the point of the plot: a legend that would cover some goes outside
+  p.spec.legend_place = plot::LegendPlace::kBestOrOutside;
   if (v.stale) {
     for (size_t k = 0; k < p.spec.series.size(); ++k) {
       if (p.series_action[k] >= 0 && !p.series_fitted[k]) p.spec.series[k].color.a = 0.35f;
