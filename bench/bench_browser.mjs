@@ -2,7 +2,10 @@
 // performance plot on the canvas, in headless Debian chromium (playwright-core) through our page
 // (qscope serve's /qscope.html, noVNC's RFB module) at 1600x1000, with the breakdown:
 //   server: frames (ImGui + GL submit) and capture (rasterise + read back + tile diff + copy),
-//     from /view/server_stats.json, per click;
+//     from /view/server_stats.json, per click; and split finer: frames that drew (partial
+//     redraw: only where the draw lists changed) and the pixels they drew, ImGui (the app's
+//     draw + Render + the damage compare), GL calls, raster + finish (glFinish: llvmpipe), copy +
+//     diff of the drawn area, and how long a button change waited for the frame that took it;
 //   to first bytes: mouse-up to the first bytes of the update that shows the change arriving in
 //     the page (input relay, frames, LibVNCServer's wait and encode, transport);
 //   browser decode: those bytes to the canvas flip that shows the change (noVNC's decoders).

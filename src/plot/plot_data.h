@@ -73,7 +73,7 @@ struct AxisSpec {
 // Where the legend goes: kBest covers the fewest data points inside the axes (matplotlib's
 // loc="best"); kOutsideRight sits right of the axes and covers nothing; kBestOrOutside is kBest
 // where some spot inside covers nothing, else outside on the right when that leaves the data
-// area at least 60 % of its width (the screen's plots, whose data must stay visible).
+// area at least half its width (the screen's plots, whose data must stay visible).
 enum class LegendPlace {
   kBest,
   kOutsideRight,

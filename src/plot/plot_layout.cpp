@@ -434,7 +434,7 @@ PlotLayout ComputePlotLayout(const PlotSpec& spec, const PlotState& state, float
   } else if (spec.legend_place == LegendPlace::kBestOrOutside && L.legend.shown &&
              L.legend.covered_points > 0) {
     PlotLayout out = LayoutWithLegend(spec, state, x0, y0, x1, y1, font_px, measure, true, &fits);
-    if (out.plot_x1 - out.plot_x0 >= 0.6f * (L.plot_x1 - L.plot_x0)) L = std::move(out);
+    if (out.plot_x1 - out.plot_x0 >= 0.5f * (L.plot_x1 - L.plot_x0)) L = std::move(out);
   }
   return L;
 }

@@ -188,9 +188,11 @@ async function explorerChecks(explorer) {
     const all = [...Object.values(g.widgets), ...Object.values(g.plots)];
     const inside = all.every(([x0, y0, x1, y1]) => x0 >= 0 && y0 >= 0 && x1 <= w && y1 <= h);
     check(inside, `${w}x${h}: all ${all.length} widgets and plot areas inside the canvas`);
-    check(g.plots.mag0[3] > 0.85 * h && g.plots.slice[2] > 0.5 * w && g.widgets.play[0] > 0.6 * w,
+    // (the slice's whole plot: its legend may sit right of the data area)
+    const sliceRight = g.titles.slice.plot[2];
+    check(g.plots.mag0[3] > 0.85 * h && sliceRight > 0.55 * w && g.widgets.play[0] > 0.6 * w,
       `${w}x${h}: the panels fill the canvas (magnifier to ${g.plots.mag0[3]} of ${h}, ` +
-      `player at x ${g.widgets.play[0]} of ${w})`);
+      `slice plot to x ${sliceRight}, player at x ${g.widgets.play[0]} of ${w})`);
     // every plot title inside its plot's width (shortened with "..." when it does not fit)
     const titles = Object.entries(g.titles || {});
     const cut = titles.filter(([, t]) => t.box[2] > t.box[0] &&
@@ -227,6 +229,28 @@ async function explorerChecks(explorer) {
     }
   }
   const [W, H] = sizes[sizes.length - 1];
+
+  // a shortened title shows whole on hover: a tooltip appears under the pointer
+  const shortened = Object.entries(widgets.titles).find(([, t]) => t.shortened);
+  check(shortened, `at ${W}x${H} a title is shortened (the retraining plot's)`);
+  {
+    const [name, t] = shortened;
+    const [x0, y0, x1, y1] = t.box;
+    const below = [Math.round((x0 + x1) / 2), Math.round(y1), Math.round((x0 + x1) / 2) + 200,
+                   Math.round(y1) + 60];
+    const region = () => first.evaluate(([a, b, c, d]) => {
+      const cv = document.querySelector('#screen canvas');
+      return Array.from(cv.getContext('2d').getImageData(a, b, c - a, d - b).data).join(',');
+    }, below);
+    await first.mouse.move(5, kBar + H - 5);
+    await first.waitForTimeout(500);
+    const before = await region();
+    await first.mouse.move((x0 + x1) / 2, kBar + (y0 + y1) / 2);
+    await waitFor(`the whole ${name} title on hover`, async () => (await region()) !== before);
+    await first.mouse.move(5, kBar + H - 5);
+    await waitFor(`the ${name} title's tooltip gone`, async () => (await region()) === before);
+    check(true, `hovering the shortened ${name} title shows a tooltip, leaving it removes it`);
+  }
 
   // nothing over the slice panel's controls: the page's own elements leave them to the canvas
   const fitted = widgets.widgets.show_fitted;

@@ -8,7 +8,13 @@
 namespace qscope::explorer {
 
 void ExplorerPanel::Draw(app::PanelContext&) {
+  // light slider grabs: the value under a grab stays readable (fields narrowed to fit small
+  // windows put the grab over the digits)
+  ImVec4 grab = ImGui::GetStyleColorVec4(ImGuiCol_SliderGrab);
+  grab.w *= 0.45f;
+  ImGui::PushStyleColor(ImGuiCol_SliderGrab, grab);
   DrawPanel({session_, session_.state(), session_.run(), ImGui::GetFontSize()});
+  ImGui::PopStyleColor();
 }
 
 void AddExplorerPanels(app::PanelTypes* types, ExplorerSession* session) {

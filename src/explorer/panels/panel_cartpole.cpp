@@ -109,6 +109,7 @@ plot::PlotSpec EpisodePlot(const Trajectory& t, int k) {
   plot::Series lim2 = lim;
   lim2.value = -kThetaThreshold;
   spec.series = {th, xs, now, lim, lim2};
+  spec.legend_place = plot::LegendPlace::kBestOrOutside;  // the trace stays visible
   return spec;
 }
 
@@ -144,7 +145,8 @@ class CartPolePanel final : public ExplorerPanel {
       spec_ = EpisodePlot(t, k);
     }
     ImGui::SetCursorScreenPos(ImVec2(p0.x + w + 4, p0.y));
-    plot::DrawPlot("episode", spec_, &plot_state_, ImVec2(avail.x - w - 4, h));
+    f.session.plot_layouts["episode"] =
+        plot::DrawPlot("episode", spec_, &plot_state_, ImVec2(avail.x - w - 4, h)).layout;
   }
 
  private:

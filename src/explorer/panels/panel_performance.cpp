@@ -22,12 +22,7 @@ void DrawIterationPicker(const ExplorerFrame& f) {
   RecordItem(f.session, "iteration_prev");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(16 * f.font_size);
-  // a light grab: the value under it stays readable
-  ImVec4 grab = ImGui::GetStyleColorVec4(ImGuiCol_SliderGrab);
-  grab.w *= 0.45f;
-  ImGui::PushStyleColor(ImGuiCol_SliderGrab, grab);
-  ImGui::SliderInt("##iteration", &it, 0, n - 1, "iteration i = %d");
-  ImGui::PopStyleColor();
+  ImGui::SliderInt("##iteration", &it, 0, n - 1, "iteration i = %d");  // light grab: Draw()
   RecordItem(f.session, "iteration_slider");
   ImGui::SameLine();
   if (ImGui::ArrowButton("##next", ImGuiDir_Right)) it = std::min(n - 1, it + 1);
@@ -82,6 +77,7 @@ class PerformancePanel final : public ExplorerPanel {
     spec_ = figures::PolicyPerformancePlot(
         figures::IterationSeriesOf(run.algorithm, run.evals),
         "Policy performance per iteration (" + run.algorithm + ")", figures::Look::kScreen);
+    spec_.legend_place = plot::LegendPlace::kBestOrOutside;  // every iteration's point visible
     spec_.series.push_back(PickedIterationLine(iteration));
   }
 

@@ -117,6 +117,7 @@ class RetrainPanel final : public ExplorerPanel {
                                  0, run.num_iterations() - 1,
                                  "Retrained on the saved targets (boxes over seeds)",
                                  figures::Look::kScreen);
+    spec_.legend_place = plot::LegendPlace::kBestOrOutside;  // the boxes stay visible
     spec_.series.push_back(PickedIterationLine(f.state.iteration));
     plot::Series points = plot::MakeSeries(plot::SeriesKind::kScatter, "retrained nets",
                                            plot::Color{0.35f, 0.35f, 0.35f, 0.8f});
