@@ -117,6 +117,17 @@ class CoverageCounter {
             for (size_t i = 0; i < std::min(m, s.y2.size()); ++i)
               p.band.push_back({p.px[i], ym.ToPixel(s.y2[i])});
           }
+          // the box of each chunk's points (and of the point before it, which its first
+          // segment starts from): a chunk whose box misses a rectangle adds nothing there
+          for (size_t c0 = 0; c0 < m; c0 += kChunk) {
+            std::array<double, 4> box = {INFINITY, INFINITY, -INFINITY, -INFINITY};
+            for (size_t i = c0 > 0 ? c0 - 1 : 0; i < std::min(m, c0 + kChunk); ++i) {
+              if (!std::isfinite(p.px[i]) || !std::isfinite(p.py[i])) continue;
+              box = {std::min(box[0], p.px[i]), std::min(box[1], p.py[i]),
+                     std::max(box[2], p.px[i]), std::max(box[3], p.py[i])};
+            }
+            p.chunks.push_back(box);
+          }
           points_.push_back(std::move(p));
           break;
         }
@@ -155,12 +166,16 @@ class CoverageCounter {
       return SegmentHitsRect(ax, ay, bx, by, x0, y0, x1, y1);
     };
     for (const Points& p : points_) {
-      for (size_t i = 0; i < p.px.size(); ++i) {
-        if (inside(p.px[i], p.py[i])) ++n;
-        if (p.line && i > 0 && std::isfinite(p.px[i - 1]) && std::isfinite(p.px[i]) &&
-            std::isfinite(p.py[i - 1]) && std::isfinite(p.py[i]) &&
-            hits(p.px[i - 1], p.py[i - 1], p.px[i], p.py[i]))
-          ++n;
+      for (size_t c = 0; c < p.chunks.size(); ++c) {
+        const std::array<double, 4>& b = p.chunks[c];
+        if (b[2] < x0 || b[0] > x1 || b[3] < y0 || b[1] > y1) continue;  // NaN-free box misses
+        for (size_t i = c * kChunk; i < std::min(p.px.size(), (c + 1) * kChunk); ++i) {
+          if (inside(p.px[i], p.py[i])) ++n;
+          if (p.line && i > 0 && std::isfinite(p.px[i - 1]) && std::isfinite(p.px[i]) &&
+              std::isfinite(p.py[i - 1]) && std::isfinite(p.py[i]) &&
+              hits(p.px[i - 1], p.py[i - 1], p.px[i], p.py[i]))
+            ++n;
+        }
       }
       for (const auto& [bx, by] : p.band)
         if (inside(bx, by)) ++n;
@@ -181,9 +196,11 @@ class CoverageCounter {
   }
 
  private:
+  static constexpr size_t kChunk = 64;  // points per chunk box
   struct Points {
     bool line = false;
     std::vector<double> px, py;
+    std::vector<std::array<double, 4>> chunks;    // per kChunk points: x0, y0, x1, y1
     std::vector<std::pair<double, double>> band;  // the band's second edge
   };
   std::vector<Points> points_;
