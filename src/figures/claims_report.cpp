@@ -260,24 +260,28 @@ Figure RobustnessFigure(const std::vector<StudyRows>& studies) {
   int colour = 0;
   for (const StudyRows& s : studies) {
     if (s.study.algorithm == Algorithm::kBsf) {
+      // short legend names: the long titles leave the axes too little width
+      const std::string name = std::string("BSF-NFQ ") + ModelVariantName(s.study.model) +
+                               (s.study.model == ModelVariant::kDelta64 ? " (analytic R)" : "");
       plot::Series pts =
-          plot::MakeSeries(plot::SeriesKind::kScatter, s.study.title, plot::CycleColor(colour++));
+          plot::MakeSeries(plot::SeriesKind::kScatter, name, plot::CycleColor(colour++));
       pts.marker_size = 4;
       for (const RunRow& r : s.rows) {
         if (r.k_step > 0) pts.x.push_back(r.k_step), pts.y.push_back(r.share);
       }
       spec.series.push_back(pts);
     } else {
-      plot::Series line =
-          plot::MakeSeries(plot::SeriesKind::kHLine, s.study.title + " (mean over seeds)",
-                           plot::CycleColor(colour++));
+      plot::Series line = plot::MakeSeries(plot::SeriesKind::kHLine, s.study.title + " (mean)",
+                                           plot::CycleColor(colour++));
       line.value = s.share.estimate;
       line.dashed = true;
       spec.series.push_back(line);
     }
   }
+  spec.legend_place = plot::LegendPlace::kOutsideRight;  // inside it covers runs
   Figure f;
   f.stem = "claims_robustness";
+  f.panel_height_in = 2.8;
   f.columns = 1;
   f.panels.push_back({"claims_robustness", spec, {}});
   return f;
@@ -349,8 +353,11 @@ Figure CorrelationFigure(const std::vector<RetrainRecord>& retrains,
     }
     spec.series.push_back(pts);
   }
+  spec.legend_place = plot::LegendPlace::kOutsideRight;
   Figure f;
   f.stem = "claims_correlation";
+  // tall enough for one legend row per iteration beside the axes
+  f.panel_height_in = std::max(2.8, 0.17 * static_cast<double>(iterations.size()) + 0.7);
   f.columns = 1;
   f.panels.push_back({"claims_correlation", spec, {}});
   return f;
@@ -449,8 +456,14 @@ void WriteSensitivity(const Profile& p, const experiment::SensitivityRequest& q,
   int significant = 0;
   plot::PlotSpec spec;
   spec.title = "mean return of the refitted policies per stopping setting";
-  spec.x.label = "setting (patience / epoch cap)";
+  spec.x.label = "stopping setting: patience / epoch cap";
   spec.y.label = "mean return";
+  for (size_t si = 0; si < q.settings.size(); ++si) {
+    spec.x.tick_labels.push_back(
+        {static_cast<double>(si),
+         Printf("%d / %d", q.settings[si].patience, q.settings[si].max_epochs)});
+  }
+  spec.legend_place = plot::LegendPlace::kOutsideRight;
   for (size_t ii = 0; ii < q.iterations.size(); ++ii) {
     const int it = q.iterations[ii];
     std::vector<double> base_ret, base_ok;
@@ -535,6 +548,7 @@ void WriteSensitivity(const Profile& p, const experiment::SensitivityRequest& q,
      << " Box plots: claims_sensitivity.\n";
   figure->stem = "claims_sensitivity";
   figure->columns = 1;
+  figure->panel_height_in = 2.8;
   figure->panels.push_back({"claims_sensitivity", spec, {}});
 }
 

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "plot/colormap.h"
@@ -68,6 +69,8 @@ struct AxisSpec {
   AxisScale scale = AxisScale::kLinear;
   std::string quantity;  // short name in the hover readout ("theta"); empty: the label
   Range fixed{0, 0};     // valid: fitting shows exactly this range (a share: [0, 1])
+  // fixed ticks with their own text (categories: "10 / 200"); empty: automatic ticks
+  std::vector<std::pair<double, std::string>> tick_labels;
 };
 
 // Where the legend goes: kBest covers the fewest data points inside the axes (matplotlib's

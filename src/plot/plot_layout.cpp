@@ -30,6 +30,16 @@ std::vector<Tick> AxisTicks(Range r, AxisScale scale, int max_ticks) {
 
 namespace {
 
+// An axis's own tick labels inside `r` when it has them (categories), else automatic ticks.
+std::vector<Tick> SpecTicks(const AxisSpec& axis, Range r, int max_ticks) {
+  if (axis.tick_labels.empty()) return AxisTicks(r, axis.scale, max_ticks);
+  std::vector<Tick> out;
+  for (const auto& [value, label] : axis.tick_labels)
+    if (value >= std::min(r.lo, r.hi) && value <= std::max(r.lo, r.hi))
+      out.push_back({value, label});
+  return out;
+}
+
 // Does the segment a-b touch the rectangle? (Liang-Barsky clipping)
 bool SegmentHitsRect(double ax, double ay, double bx, double by, float x0, float y0, float x1,
                      float y1) {
@@ -331,7 +341,7 @@ PlotLayout LayoutWithLegend(const PlotSpec& spec, const PlotState& state, float 
   const float bottom =
       y1 - pad - (spec.x.label.empty() ? 0 : font_px + pad) - font_px - L.tick_len - L.label_gap;
   const int max_y = std::max(2, static_cast<int>((bottom - top) / (2.2f * font_px)));
-  L.yticks = AxisTicks(limits.y, spec.y.scale, max_y);
+  L.yticks = SpecTicks(spec.y, limits.y, max_y);
   float ylabel_w = 0;
   for (const Tick& t : L.yticks) ylabel_w = std::max(ylabel_w, measure(t.label));
   const float left =
@@ -374,7 +384,7 @@ PlotLayout LayoutWithLegend(const PlotSpec& spec, const PlotState& state, float 
   // x ticks: as many as fit with a label-and-a-half of space each
   int max_x = std::max(2, static_cast<int>((L.plot_x1 - L.plot_x0) / (6.0f * font_px)));
   for (int attempt = 0; attempt < 4; ++attempt) {
-    L.xticks = AxisTicks(limits.x, spec.x.scale, max_x);
+    L.xticks = SpecTicks(spec.x, limits.x, max_x);
     float widest = 0;
     for (const Tick& t : L.xticks) widest = std::max(widest, measure(t.label));
     const int fit =

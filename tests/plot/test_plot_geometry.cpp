@@ -427,3 +427,17 @@ TEST_CASE("EllipsizeText: fits, keeps words, marks the cut", "[plot][layout]") {
   const std::string greek = "\xce\xb8\xce\xb8\xce\xb8\xce\xb8\xce\xb8\xce\xb8";  // six thetas
   CHECK(EllipsizeText(greek, 8.0f * 5, per_char) == "\xce\xb8\xce\xb8...");
 }
+
+TEST_CASE("an axis with its own tick labels shows those inside the limits, in order",
+          "[plot][layout]") {
+  PlotSpec spec;
+  spec.x.label = "setting";
+  spec.x.tick_labels = {{-1, "outside"}, {0, "10 / 200"}, {1, "10 / 2000"}, {2, "50 / 200"}};
+  const MeasureText measure = [](const std::string& s) { return 8.0f * s.size(); };
+  const PlotLayout L = ComputePlotLayout(spec, {{-0.5, 2.5}, {0, 1}}, 0, 0, 800, 500, 16, measure);
+  REQUIRE(L.xticks.size() == 3);
+  CHECK(L.xticks[0].value == 0);
+  CHECK(L.xticks[0].label == "10 / 200");
+  CHECK(L.xticks[2].label == "50 / 200");
+  CHECK(L.yticks.size() >= 3);  // the other axis keeps automatic ticks
+}
