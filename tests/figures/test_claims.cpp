@@ -3,6 +3,7 @@
 // claims figures; a second invocation reuses everything and gives the same numbers.
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <sstream>
 
 #include "store/atomic_file.h"
 #include "support/run_command.h"
@@ -17,6 +18,14 @@ size_t CountFiles(const std::string& dir, const std::string& ext) {
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
     n += e.path().extension() == ext;
   return n;
+}
+// A record file without its "run" line (the run's path, which differs between the two DIRs).
+std::string WithoutRunPath(const std::string& text) {
+  std::string out, line;
+  std::istringstream in(text);
+  while (std::getline(in, line))
+    if (line.find("\"run\": ") == std::string::npos) out += line + "\n";
+  return out;
 }
 std::string Claims(const std::string& results) {
   const size_t from = results.find("# The paper's claims");
@@ -89,7 +98,8 @@ TEST_CASE("the sensitivity and model-error stages in shards write the same recor
     for (const auto& e : std::filesystem::recursive_directory_iterator(one.File(records))) {
       if (!e.is_regular_file()) continue;
       const std::string rel = std::filesystem::relative(e.path(), one.path()).string();
-      CHECK(qscope::ReadFile(e.path().string()) == qscope::ReadFile(two.File(rel)));
+      CHECK(WithoutRunPath(qscope::ReadFile(e.path().string())) ==
+            WithoutRunPath(qscope::ReadFile(two.File(rel))));
     }
   }
   // --shard belongs to the sensitivity and model-error stages alone
