@@ -4,8 +4,7 @@ namespace qscope::serve {
 
 // Query parameters of the page: encoding=tight|tight-lossless|hextile|raw (what the server is
 // asked to send; default tight-lossless, measured fastest in bench/bench_browser.mjs),
-// compress=0..9 (Tight's compression level; default noVNC's, 2), reconnect=0 (no automatic
-// reconnect).
+// reconnect=0 (no automatic reconnect).
 const std::string& QscopePageHtml() {
   static const std::string kHtml = R"html(<!DOCTYPE html>
 <html lang="en">
@@ -80,11 +79,6 @@ RFB.messages.clientEncodings = (sock, encs) => {
   } else if (encoding === 'tight-lossless') {
     // no quality level: Tight never turns to JPEG
     chosen = encs.filter((e) => e !== kEncodings.tightpng && !(e >= -32 && e <= -23));
-  }
-  const compress = params.get('compress');
-  if (compress !== null && /^[0-9]$/.test(compress)) {
-    // the compression-level pseudo-encodings are -256 (level 0) .. -247 (level 9)
-    chosen = [...chosen.filter((e) => !(e >= -256 && e <= -247)), -256 + Number(compress)];
   }
   window.qscopeEncodings = chosen;
   return clientEncodings(sock, chosen);
