@@ -455,11 +455,10 @@ PlotLayout ComputePlotLayout(const PlotSpec& spec, const PlotState& state, float
   PlotLayout L = LayoutWithLegend(spec, state, x0, y0, x1, y1, font_px, measure, false, &fits);
   // a legend larger than the data area goes outside, on the right, unless that leaves less
   // than half the data area
-  if (!fits) {
-    PlotLayout out = LayoutWithLegend(spec, state, x0, y0, x1, y1, font_px, measure, true, &fits);
-    if (out.plot_x1 - out.plot_x0 >= 0.5f * (L.plot_x1 - L.plot_x0)) L = std::move(out);
-  } else if (spec.legend_place == LegendPlace::kBestOrOutside && L.legend.shown &&
-             L.legend.covered_points > 0) {
+  // outside when it does not fit inside, or (kBestOrOutside) covers data wherever it goes
+  const bool covers = spec.legend_place == LegendPlace::kBestOrOutside && L.legend.shown &&
+                      L.legend.covered_points > 0;
+  if (!fits || covers) {
     PlotLayout out = LayoutWithLegend(spec, state, x0, y0, x1, y1, font_px, measure, true, &fits);
     if (out.plot_x1 - out.plot_x0 >= 0.5f * (L.plot_x1 - L.plot_x0)) L = std::move(out);
   }
