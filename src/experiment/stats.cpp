@@ -116,6 +116,23 @@ Interval BootstrapInterval(int n, const std::function<double(std::span<const int
   return out;
 }
 
+Interval BootstrapDifference(std::span<const double> a, std::span<const double> b,
+                             const std::function<double(const std::vector<double>&)>& statistic,
+                             int resamples, uint64_t seed, double level) {
+  std::vector<double> values(a.begin(), a.end());
+  values.insert(values.end(), b.begin(), b.end());
+  std::vector<int> group(a.size(), 0);
+  group.resize(values.size(), 1);
+  return BootstrapInterval(
+      static_cast<int>(values.size()),
+      [&](std::span<const int> idx) {
+        std::vector<double> first, second;
+        for (int k : idx) (group[k] == 0 ? first : second).push_back(values[k]);
+        return statistic(first) - statistic(second);
+      },
+      resamples, seed, level, group);
+}
+
 Interval BootstrapMean(std::span<const double> values, int resamples, uint64_t seed, double level) {
   return BootstrapInterval(
       static_cast<int>(values.size()),

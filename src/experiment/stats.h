@@ -45,6 +45,12 @@ Interval BootstrapInterval(int n, const std::function<double(std::span<const int
                            int resamples, uint64_t seed, double level = 0.95,
                            std::span<const int> group = {});
 
+// statistic(a) - statistic(b) with a two-sample bootstrap interval: each resample redraws `a`
+// from `a` and `b` from `b` (BootstrapInterval stratified, `a` first).
+Interval BootstrapDifference(std::span<const double> a, std::span<const double> b,
+                             const std::function<double(const std::vector<double>&)>& statistic,
+                             int resamples, uint64_t seed, double level = 0.95);
+
 // The mean of `values` with its bootstrap interval (resampling the values).
 Interval BootstrapMean(std::span<const double> values, int resamples, uint64_t seed,
                        double level = 0.95);

@@ -139,8 +139,7 @@ struct RunRow {
 
 std::vector<RunRow> ReadStudy(const Profile& p, const std::string& out_dir, const ClaimsStudy& s) {
   std::vector<RunRow> rows;
-  // the variants' studies have the profile's seeds; the default real-dyn study may have more
-  const int seeds = s.variant == StudyVariant::kDefault ? ProfileSeeds(p, s.algorithm) : p.seeds;
+  const int seeds = ProfileSeeds(p, s.algorithm, s.variant);
   for (int seed = 0; seed < seeds; ++seed) {
     const std::string dir = SeedRunDir(out_dir, s.algorithm, seed, s.model, s.variant);
     if (!RunDirectory::Exists(dir)) throw StoreError(dir + ": no run (train it first)");
@@ -181,6 +180,20 @@ struct StudyRows {
   std::vector<RunRow> rows;
   Interval share;
 };
+
+// Each study's runs and its mean share with a bootstrap interval (seed BootSeed(7, (*k)++)).
+std::vector<StudyRows> ReadStudies(const Profile& p, const std::string& out_dir,
+                                   const std::vector<ClaimsStudy>& list, uint64_t* k) {
+  std::vector<StudyRows> out;
+  for (const ClaimsStudy& s : list) {
+    StudyRows sr{s, ReadStudy(p, out_dir, s), {}};
+    std::vector<double> shares;
+    for (const RunRow& r : sr.rows) shares.push_back(r.share);
+    sr.share = experiment::BootstrapMean(shares, p.bootstrap_resamples, BootSeed(7, (*k)++));
+    out.push_back(sr);
+  }
+  return out;
+}
 
 void WriteRobustness(const Profile& p, const std::vector<StudyRows>& studies,
                      std::ostringstream& md) {
@@ -502,26 +515,11 @@ void WriteSensitivity(const Profile& p, const experiment::SensitivityRequest& q,
       std::string diff_iqr = "-", diff_share = "-";
       const bool is_base = s.patience == 50 && s.max_epochs == 2000;
       if (!is_base && !base_ret.empty()) {
-        // both samples in one vector, strata 0 (setting) and 1 (default)
-        std::vector<double> r2 = ret, o2 = ok;
-        r2.insert(r2.end(), base_ret.begin(), base_ret.end());
-        o2.insert(o2.end(), base_ok.begin(), base_ok.end());
-        std::vector<int> g(ret.size(), 0);
-        g.resize(r2.size(), 1);
-        const auto diff = [&](const std::vector<double>& v, bool use_iqr) {
-          return [&, use_iqr](std::span<const int> idx) {
-            std::vector<double> a, b;
-            for (int k : idx) (g[k] == 0 ? a : b).push_back(v[k]);
-            return use_iqr ? experiment::Iqr(a) - experiment::Iqr(b)
-                           : experiment::Mean(a) - experiment::Mean(b);
-          };
-        };
-        const Interval di =
-            experiment::BootstrapInterval(static_cast<int>(r2.size()), diff(r2, true),
-                                          p.bootstrap_resamples, BootSeed(5, sid), level, g);
-        const Interval ds =
-            experiment::BootstrapInterval(static_cast<int>(o2.size()), diff(o2, false),
-                                          p.bootstrap_resamples, BootSeed(6, sid), level, g);
+        const auto mean = [](const std::vector<double>& v) { return experiment::Mean(v); };
+        const Interval di = experiment::BootstrapDifference(
+            ret, base_ret, experiment::Iqr, p.bootstrap_resamples, BootSeed(5, sid), level);
+        const Interval ds = experiment::BootstrapDifference(
+            ok, base_ok, mean, p.bootstrap_resamples, BootSeed(6, sid), level);
         const bool si_sig = di.lo > 0 || di.hi<0, ss_sig = ds.lo> 0 || ds.hi < 0;
         significant += si_sig + ss_sig;
         diff_iqr = NumInterval(di, "%.0f") + (si_sig ? " **" : "");
@@ -554,22 +552,14 @@ void WriteSensitivity(const Profile& p, const experiment::SensitivityRequest& q,
 
 // ---- real-dyn share ----
 
-// The difference of mean share (check - default) with a two-sample bootstrap interval: each
-// resample redraws both studies' seeds, each study from its own.
+// The difference of mean share, check - default, with a two-sample bootstrap interval.
 Interval ShareDifference(const Profile& p, const StudyRows& real, const StudyRows& check,
                          uint64_t seed) {
-  std::vector<double> shares;
-  std::vector<int> group;
-  for (const RunRow& r : real.rows) shares.push_back(r.share), group.push_back(0);
-  for (const RunRow& r : check.rows) shares.push_back(r.share), group.push_back(1);
-  const auto difference = [&](std::span<const int> idx) {
-    double sum[2] = {0, 0};
-    int n[2] = {0, 0};
-    for (int i : idx) sum[group[i]] += shares[i], ++n[group[i]];
-    return sum[1] / std::max(1, n[1]) - sum[0] / std::max(1, n[0]);
-  };
-  return experiment::BootstrapInterval(static_cast<int>(shares.size()), difference,
-                                       p.bootstrap_resamples, seed, 0.95, group);
+  std::vector<double> defaults, checked;
+  for (const RunRow& r : real.rows) defaults.push_back(r.share);
+  for (const RunRow& r : check.rows) checked.push_back(r.share);
+  const auto mean = [](const std::vector<double>& v) { return experiment::Mean(v); };
+  return experiment::BootstrapDifference(checked, defaults, mean, p.bootstrap_resamples, seed);
 }
 
 void WriteRealShare(const Profile& p, const StudyRows& real, const std::vector<StudyRows>& checks,
@@ -631,15 +621,8 @@ ClaimsReport BuildClaimsReport(const Profile& p, const std::string& out_dir) {
   ClaimsReport report;
   std::ostringstream md;
   md << "\n# The paper's claims (profile `" << p.name << "`)\n";
-  std::vector<StudyRows> studies;
-  uint64_t k = 0;
-  for (const ClaimsStudy& s : ClaimsStudies()) {
-    StudyRows sr{s, ReadStudy(p, out_dir, s), {}};
-    std::vector<double> shares;
-    for (const RunRow& r : sr.rows) shares.push_back(r.share);
-    sr.share = experiment::BootstrapMean(shares, p.bootstrap_resamples, BootSeed(7, k++));
-    studies.push_back(sr);
-  }
+  uint64_t k = 0;  // the share intervals' seeds, one per study in reading order
+  const std::vector<StudyRows> studies = ReadStudies(p, out_dir, ClaimsStudies(), &k);
   WriteRobustness(p, studies, md);
   report.figures.push_back(RobustnessFigure(studies));
 
@@ -663,15 +646,7 @@ ClaimsReport BuildClaimsReport(const Profile& p, const std::string& out_dir) {
   WriteSensitivity(p, q, records, md, &sens);
   report.figures.push_back(sens);
 
-  std::vector<StudyRows> checks;
-  for (const ClaimsStudy& s : RealDynChecks()) {
-    StudyRows sr{s, ReadStudy(p, out_dir, s), {}};
-    std::vector<double> shares;
-    for (const RunRow& r : sr.rows) shares.push_back(r.share);
-    sr.share = experiment::BootstrapMean(shares, p.bootstrap_resamples, BootSeed(7, k++));
-    checks.push_back(sr);
-  }
-  WriteRealShare(p, studies.back(), checks, md);
+  WriteRealShare(p, studies.back(), ReadStudies(p, out_dir, RealDynChecks(), &k), md);
   md << "\nCommand: `qscope reproduce --profile " << p.name
      << " --out DIR` (stages: train-*, "
         "retrain, model-error, sensitivity, figures, results; `--only STAGE` runs one, every "

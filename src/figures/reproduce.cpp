@@ -181,7 +181,7 @@ std::vector<Stage> ProfileStages(const Profile& p) {
                         StageKind::kTrain,
                         Algorithm::kBsfRealDyn,
                         ModelVariant::kDelta64,
-                        p.seeds,
+                        ProfileSeeds(p, Algorithm::kBsfRealDyn, v),
                         {},
                         false,
                         v});
@@ -240,7 +240,8 @@ std::vector<int> ProfileRetrainIterations(const Profile& p) {
   return out;
 }
 
-int ProfileSeeds(const Profile& p, Algorithm a) {
+int ProfileSeeds(const Profile& p, Algorithm a, StudyVariant variant) {
+  if (variant != StudyVariant::kDefault) return p.seeds;
   return a == Algorithm::kBsfRealDyn && p.claims ? std::max(p.seeds, p.claims_real_seeds) : p.seeds;
 }
 

@@ -97,7 +97,9 @@ RunConfig ProfileRunConfig(const Profile& p, Algorithm algorithm,
                            ModelVariant model = ModelVariant::kDelta64,
                            StudyVariant variant = StudyVariant::kDefault);
 // Training seeds of an algorithm's study in `p` (real-dyn: claims_real_seeds when larger).
-int ProfileSeeds(const Profile& p, Algorithm algorithm);
+// A variant's study (claim 4's checks) has `seeds`.
+int ProfileSeeds(const Profile& p, Algorithm algorithm,
+                 StudyVariant variant = StudyVariant::kDefault);
 // The iterations of the real-dyn run that the retrain stage refits.
 std::vector<int> ProfileRetrainIterations(const Profile& p);
 // DIR/runs/<algo> and DIR/runs/<algo>/seed_SSSS.

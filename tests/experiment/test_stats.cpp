@@ -97,3 +97,32 @@ TEST_CASE("stratified bootstrap keeps every group's size", "[experiment][stats]"
                       3, [](std::span<const int>) { return 0.0; }, 10, 1, 0.95, kGroup),
                   std::invalid_argument);
 }
+
+TEST_CASE("a two-sample bootstrap difference redraws each sample from itself",
+          "[experiment][stats]") {
+  const std::vector<double> a = {1, 2, 3, 4, 5, 6}, b = {0, 0, 1, 1};
+  const auto mean = [](const std::vector<double>& v) { return Mean(v); };
+  const Interval d = BootstrapDifference(a, b, mean, 2000, 42);
+  CHECK(d.estimate == Approx(3.5 - 0.5));
+  CHECK(d.lo < d.estimate);
+  CHECK(d.hi > d.estimate);
+  // the same as the stratified bootstrap of the pooled sample, `a` as stratum 0
+  const std::vector<double> pooled = {1, 2, 3, 4, 5, 6, 0, 0, 1, 1};
+  const std::vector<int> group = {0, 0, 0, 0, 0, 0, 1, 1, 1, 1};
+  const Interval same = BootstrapInterval(
+      10,
+      [&](std::span<const int> idx) {
+        double s[2] = {0, 0};
+        int n[2] = {0, 0};
+        for (int i : idx) s[group[i]] += pooled[i], ++n[group[i]];
+        return s[0] / n[0] - s[1] / n[1];
+      },
+      2000, 42, 0.95, group);
+  CHECK(d.lo == same.lo);
+  CHECK(d.hi == same.hi);
+  // a difference that is not there: identical samples give an interval around 0
+  const Interval none = BootstrapDifference(a, a, mean, 2000, 7);
+  CHECK(none.estimate == 0);
+  CHECK(none.lo < 0);
+  CHECK(none.hi > 0);
+}
