@@ -44,3 +44,10 @@ if(QSCOPE_GUI)
   add_dependencies(qscope_bench_render qscope)
   set_target_properties(qscope_bench_render PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
+
+# The server's part of an iteration click: the release frame's time and what it drew.
+if(QSCOPE_GUI)
+  add_executable(qscope_bench_click bench_click.cpp)
+  target_link_libraries(qscope_bench_click PRIVATE qscope_explorer_panels qscope_flags)
+  set_target_properties(qscope_bench_click PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()

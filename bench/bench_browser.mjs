@@ -84,15 +84,17 @@ async function measure(browser, server, encoding) {
   await page.waitForTimeout(4000);  // the opening view's background results
   const widgets = await (await page.request.get(`${base}/view/widgets.json`)).json();
   const next = widgets.widgets.iteration_next, prev = widgets.widgets.iteration_prev;
-  const plot = widgets.plots.performance;
-  // hooks in the page: the time of each RFB message and of each flip that changed the plot area
-  await page.evaluate(([x0, y0, x1, y1]) => {
+  const plot = widgets.plots.performance, slice = widgets.plots.slice;
+  // hooks in the page: the time of each RFB message and of each flip that changed the clicked
+  // panel's plot (the first visible answer) and the slice plot (the new iteration's content)
+  await page.evaluate(([areas]) => {
     const rfb = window.qscopeRfb;
     const canvas = document.querySelector('#screen canvas');
     const ctx = canvas.getContext('2d');
-    const region = () => ctx.getImageData(x0, y0, x1 - x0, y1 - y0).data;
+    const region = ([x0, y0, x1, y1]) => ctx.getImageData(x0, y0, x1 - x0, y1 - y0).data;
     const sameAs = (a, b) => { for (let i = 0; i < a.length; i += 4) if (a[i] !== b[i] || a[i + 1] !== b[i + 1] || a[i + 2] !== b[i + 2]) return false; return true; };
-    const w = { messages: [], flips: [], baseline: null, bytes: 0, pending: null };
+    const w = { messages: [], flips: [], sliceFlip: null, baseline: null, sliceBaseline: null,
+                bytes: 0, pending: null };
     window.bench = w;
     const sock = rfb._sock;
     const onmessage = sock._websocket.onmessage;
@@ -110,20 +112,28 @@ async function measure(browser, server, encoding) {
       const started = w.pending;
       w.pending = null;
       if (w.baseline) {
-        const now = region();
-        if (!sameAs(now, w.baseline)) {
+        if (!sameAs(region(areas[0]), w.baseline)) {
           w.flips.push(performance.now());
           w.changeStart = started ?? w.flips[0];
           w.baseline = null;
         }
       }
+      if (w.sliceBaseline) {
+        if (!sameAs(region(areas[1]), w.sliceBaseline)) {
+          w.sliceFlip = performance.now();
+          w.sliceBaseline = null;
+        }
+      }
       return r;
     };
-    w.arm = () => { w.baseline = region(); w.messages = []; w.flips = []; w.bytes = 0; };
+    w.arm = () => {
+      w.baseline = region(areas[0]); w.sliceBaseline = region(areas[1]);
+      w.messages = []; w.flips = []; w.sliceFlip = null; w.bytes = 0;
+    };
     canvas.addEventListener('mouseup', () => { w.up = performance.now(); }, true);
-  }, [Math.round(plot[0]), Math.round(plot[1]), Math.round(plot[2]), Math.round(plot[3])]);
+  }, [[plot, slice].map((a) => a.slice(0, 4).map(Math.round))]);
   const stats0 = await (await page.request.get(`${base}/view/server_stats.json`)).json();
-  const total = [], toBytes = [], decode = [], bytes = [];
+  const total = [], toBytes = [], decode = [], bytes = [], sliceTotal = [];
   let lost = 0;
   for (let i = 0; i < clicks; ++i) {
     const target = i % 2 === 0 ? next : prev;
@@ -135,19 +145,19 @@ async function measure(browser, server, encoding) {
     await page.mouse.up();
     const r = await page.waitForFunction(() => {
       const w = window.bench;
-      if (!w.flips.length || w.up === undefined) return null;
+      if (!w.flips.length || w.sliceFlip === null || w.up === undefined) return null;
       // the update that showed the change: its first bytes' arrival splits server + transport
       // from the browser's decoding (earlier updates, e.g. of the press, do not count)
       const start = Math.max(w.changeStart, w.up);
       return { total: w.flips[0] - w.up, toBytes: start - w.up, decode: w.flips[0] - start,
-               bytes: w.bytes };
+               slice: w.sliceFlip - w.up, bytes: w.bytes };
     }, null, { timeout: 15000, polling: 5 }).then((h) => h.jsonValue()).catch(() => null);
     if (!r) {  // no change on the canvas within 15 s: counted, not timed
       ++lost;
       if (lost >= 3) break;
       continue;
     }
-    total.push(r.total); toBytes.push(r.toBytes); decode.push(r.decode); bytes.push(r.bytes);
+    total.push(r.total); sliceTotal.push(r.slice); toBytes.push(r.toBytes); decode.push(r.decode); bytes.push(r.bytes);
     await page.waitForTimeout(250);  // settling frames, background work of the new iteration
   }
   const stats1 = await (await page.request.get(`${base}/view/server_stats.json`)).json();
@@ -157,6 +167,7 @@ async function measure(browser, server, encoding) {
   return {
     encoding, clicks, lost,
     median_ms: median(total), p95_ms: quantile(total, 0.95), max_ms: Math.max(...total),
+    slice_median_ms: median(sliceTotal), slice_p95_ms: quantile(sliceTotal, 0.95),
     to_first_bytes_ms: median(toBytes), browser_decode_ms: median(decode),
     bytes_per_click: median(bytes),
     server_per_click: {
@@ -186,7 +197,8 @@ try {
     }
     const sp = r.server_per_click;
     console.log(`${encoding.padEnd(15)} median ${r.median_ms.toFixed(1)} ms  p95 ${r.p95_ms.toFixed(1)} ms` +
-      `  max ${r.max_ms.toFixed(1)} ms | to first bytes ${r.to_first_bytes_ms.toFixed(1)} ms,` +
+      `  max ${r.max_ms.toFixed(1)} ms | slice plot: median ${r.slice_median_ms.toFixed(1)} ms` +
+      `  p95 ${r.slice_p95_ms.toFixed(1)} ms | to first bytes ${r.to_first_bytes_ms.toFixed(1)} ms,` +
       ` browser decode ${r.browser_decode_ms.toFixed(1)} ms, ${Math.round(r.bytes_per_click / 1024)} KiB` +
       ` | server per click: ${sp.frames.toFixed(1)} frames, ${sp.frame_ms.toFixed(1)} ms frame,` +
       ` ${sp.capture_ms.toFixed(1)} ms capture, ${sp.rects.toFixed(1)} rects, ${Math.round(sp.pixels / 1000)} kpx` +

@@ -173,7 +173,13 @@ void DrawScatter(const SeriesFrame& f, const Series& s) {
   // third of the triangles (llvmpipe's cost is per triangle); large ones keep it
   const ImDrawListFlags flags = f.dl->Flags;
   if (r < 4) f.dl->Flags &= ~ImDrawListFlags_AntiAliasedFill;
-  DrawMarkers(f, s, m, r, r);
+  // a circle under 4 px across covers the same few pixels as a square of its area, with 2
+  // triangles instead of 6
+  if (m == Marker::kCircle && r < 2) {
+    DrawMarkers(f, s, Marker::kSquare, r * 0.886f, r);
+  } else {
+    DrawMarkers(f, s, m, r, r);
+  }
   f.dl->Flags = flags;
 }
 

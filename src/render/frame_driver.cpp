@@ -3,6 +3,7 @@
 #include <GL/osmesa.h>
 #include <imgui.h>
 #include <imgui_impl_opengl3.h>
+#include <imgui_internal.h>  // the hovered window (early part)
 
 #include <algorithm>
 #include <atomic>
@@ -41,6 +42,40 @@ std::string FindFont() {
 }
 
 namespace {
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+// Splits `rects` (which do not overlap) into their parts inside the root window under the
+// mouse (`first`) and outside it (`rest`); `first` stays empty when there is no such window.
+void SplitAtHoveredWindow(const std::vector<PixelRect>& rects, std::vector<PixelRect>* first,
+                          std::vector<PixelRect>* rest) {
+  const ImGuiWindow* hovered = ImGui::GetCurrentContext()->HoveredWindow;
+  if (!hovered) return;
+  const ImRect w = hovered->RootWindow->Rect();
+  const PixelRect focus{static_cast<int>(std::floor(w.Min.x)),
+                        static_cast<int>(std::floor(w.Min.y)), static_cast<int>(std::ceil(w.Max.x)),
+                        static_cast<int>(std::ceil(w.Max.y))};
+  for (const PixelRect& r : rects) {
+    const PixelRect in{std::max(r.x0, focus.x0), std::max(r.y0, focus.y0), std::min(r.x1, focus.x1),
+                       std::min(r.y1, focus.y1)};
+    if (in.Empty()) {
+      rest->push_back(r);
+      continue;
+    }
+    first->push_back(in);
+    // what is left of r: the bands above and below `in`, and left and right of it
+    const PixelRect parts[] = {{r.x0, r.y0, r.x1, in.y0},
+                               {r.x0, in.y1, r.x1, r.y1},
+                               {r.x0, in.y0, in.x0, in.y1},
+                               {in.x1, in.y0, r.x1, in.y1}};
+    for (const PixelRect& p : parts)
+      if (!p.Empty()) rest->push_back(p);
+  }
+  if (rest->size() > kMaxDamageRects) *rest = MergeRects(std::move(*rest), kMaxDamageRects);
+}
+
 std::atomic<uint64_t> g_next_context_id{1};
 thread_local uint64_t t_current_context_id = 0;
 }  // namespace
@@ -65,6 +100,8 @@ struct FrameDriver::Impl {
   DrawDamage damage;
   std::vector<PixelRect> undelivered;  // drawn since the last Capture (the frames' damage)
   FrameTimings timings;
+  std::function<void(const RgbaImage&, PixelRect)> early_ready;  // SetEarlyPart
+  std::vector<ImVector<ImDrawCmd>> saved_commands;               // one pass's unclipped commands
 
   // Makes this driver's GL and ImGui contexts current (several drivers may coexist).
   void MakeCurrent() {
@@ -118,6 +155,36 @@ struct FrameDriver::Impl {
     }
     frames_owed = std::max(frames_owed.load(), 2);
     damage.Invalidate();
+  }
+
+  // Clears `rects` and draws the frame inside them (its commands clipped to them).
+  void Draw(ImDrawData* draw_data, const std::vector<PixelRect>& rects) {
+    const auto gl_start = Clock::now();
+    glViewport(0, 0, width, height);
+    glEnable(GL_SCISSOR_TEST);
+    const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
+    glClearColor(bg.x, bg.y, bg.z, 1.0f);  // alpha 1: PNGs must be opaque
+    for (const PixelRect& r : rects) {
+      glScissor(r.x0, height - r.y1, r.x1 - r.x0, r.y1 - r.y0);  // GL rows are bottom-up
+      glClear(GL_COLOR_BUFFER_BIT);
+      timings.pixels_drawn += static_cast<long long>(r.x1 - r.x0) * (r.y1 - r.y0);
+    }
+    if (!(rects.size() == 1 && rects[0].x0 == 0 && rects[0].y0 == 0 && rects[0].x1 == width &&
+          rects[0].y1 == height)) {
+      DrawDamage::ClipTo(draw_data, rects, width, height);
+    }
+    ImGui_ImplOpenGL3_RenderDrawData(draw_data);
+    glDisable(GL_SCISSOR_TEST);
+    timings.gl_ms += MsSince(gl_start);
+  }
+  void SaveCommands(const ImDrawData& draw_data) {
+    saved_commands.resize(static_cast<size_t>(draw_data.CmdListsCount));
+    for (int n = 0; n < draw_data.CmdListsCount; ++n)
+      saved_commands[n] = draw_data.CmdLists[n]->CmdBuffer;
+  }
+  void RestoreCommands(ImDrawData* draw_data) {
+    for (int n = 0; n < draw_data->CmdListsCount; ++n)
+      draw_data->CmdLists[n]->CmdBuffer.swap(saved_commands[n]);
   }
 
   void Apply(const InputEvent& e) {
@@ -241,13 +308,6 @@ FrameDriver::~FrameDriver() {
   if (t_current_context_id == d.context_id) t_current_context_id = 0;
 }
 
-namespace {
-using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
-}  // namespace
-
 void FrameDriver::Frame(const std::function<void()>& draw) {
   Impl& d = *impl_;
   const auto start = Clock::now();
@@ -269,30 +329,28 @@ void FrameDriver::Frame(const std::function<void()>& draw) {
   ImGui::Render();
   ImDrawData* draw_data = ImGui::GetDrawData();
   // only what changed is drawn: the rest of the buffer still holds the previous frame
-  const PixelRect all{0, 0, d.width, d.height};
   std::vector<PixelRect> rects = d.damage.Update(*draw_data, d.width, d.height);
-  if (!d.options.partial_redraw) rects = {all};
+  if (!d.options.partial_redraw) rects = {PixelRect{0, 0, d.width, d.height}};
   d.timings.imgui_ms += MsSince(start);
   if (!rects.empty()) {
-    const auto gl_start = Clock::now();
-    glViewport(0, 0, d.width, d.height);
-    glEnable(GL_SCISSOR_TEST);
-    const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
-    glClearColor(bg.x, bg.y, bg.z, 1.0f);  // alpha 1: PNGs must be opaque
-    for (const PixelRect& r : rects) {
-      glScissor(r.x0, d.height - r.y1, r.x1 - r.x0, r.y1 - r.y0);  // GL rows are bottom-up
-      glClear(GL_COLOR_BUFFER_BIT);
-      d.timings.pixels_drawn += static_cast<long long>(r.x1 - r.x0) * (r.y1 - r.y0);
-      d.undelivered.push_back(r);
+    std::vector<PixelRect> first, rest;
+    if (d.early_ready && image_.width == d.width && image_.height == d.height)
+      SplitAtHoveredWindow(rects, &first, &rest);
+    if (!first.empty() && !rest.empty()) {
+      // two passes over the same draw data: the window under the pointer, finished and handed
+      // out, then the rest (rasterised while the host sends the first)
+      d.SaveCommands(*draw_data);
+      d.Draw(draw_data, first);
+      const PixelRect changed = FinishAndCopy(first);
+      if (!changed.Empty()) d.early_ready(image_, changed);
+      d.RestoreCommands(draw_data);
+      d.Draw(draw_data, rest);
+      d.undelivered.insert(d.undelivered.end(), rest.begin(), rest.end());
+    } else {
+      d.Draw(draw_data, rects);
+      d.undelivered.insert(d.undelivered.end(), rects.begin(), rects.end());
     }
-    if (!(rects.size() == 1 && rects[0].x0 == 0 && rects[0].y0 == 0 && rects[0].x1 == d.width &&
-          rects[0].y1 == d.height)) {
-      DrawDamage::ClipTo(draw_data, rects, d.width, d.height);
-    }
-    ImGui_ImplOpenGL3_RenderDrawData(draw_data);
-    glDisable(GL_SCISSOR_TEST);
     ++d.timings.frames_drawn;
-    d.timings.gl_ms += MsSince(gl_start);
   }
   ++d.timings.frames;
   ++d.frames;
@@ -319,6 +377,15 @@ bool FrameDriver::Capture() {
   rects.swap(d.undelivered);
   if (rects.size() > 1) rects = MergeRects(std::move(rects), kMaxDamageRects);
   d.MakeCurrent();
+  PixelRect changed = FinishAndCopy(rects);
+  if (resized) changed = {0, 0, d.width, d.height};
+  if (changed.Empty()) return false;
+  changed_rect_ = changed;
+  return true;
+}
+
+PixelRect FrameDriver::FinishAndCopy(const std::vector<PixelRect>& rects) {
+  Impl& d = *impl_;
   const auto start = Clock::now();
   glFinish();
   d.timings.finish_ms += MsSince(start);
@@ -350,11 +417,12 @@ bool FrameDriver::Capture() {
       }
     }
   }
-  if (resized) changed = {0, 0, d.width, d.height};
   d.timings.copy_ms += MsSince(copy_start);
-  if (changed.Empty()) return false;
-  changed_rect_ = changed;
-  return true;
+  return changed.Empty() ? PixelRect{} : changed;
+}
+
+void FrameDriver::SetEarlyPart(std::function<void(const RgbaImage&, PixelRect)> ready) {
+  impl_->early_ready = std::move(ready);
 }
 
 void FrameDriver::Screenshot(const std::function<void()>& draw, const std::string& png_path,

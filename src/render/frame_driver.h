@@ -18,6 +18,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "render/image.h"
 #include "render/input_queue.h"
@@ -101,6 +102,13 @@ class FrameDriver {
   const RgbaImage& image() const { return image_; }
   PixelRect changed_rect() const { return changed_rect_; }
 
+  // Pipelining for a remote host: a frame whose damage covers the window under the pointer and
+  // more draws that window first, finishes it, copies it into image() and calls
+  // `ready(image(), changed)` with the bounds of what changed there, then submits the rest
+  // (left to Capture()). The host can send the part the user is looking at while llvmpipe
+  // rasterises the rest; the pixels come out the same as in one pass. Empty: one pass.
+  void SetEarlyPart(std::function<void(const RgbaImage&, PixelRect changed)> ready);
+
   // Captures after Settle() and writes a PNG.
   void Screenshot(const std::function<void()>& draw, const std::string& png_path, int frames = 3);
 
@@ -126,6 +134,9 @@ class FrameDriver {
   double time() const;
 
  private:
+  // glFinish, then copies `rects` of the frame into image_; returns the bounds of what differed.
+  PixelRect FinishAndCopy(const std::vector<PixelRect>& rects);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   InputQueue input_;

@@ -777,6 +777,10 @@ void RemoteDisplay::Run() {
   fo.height = d.options.height;
   fo.min_font_px = render::kUiMinFontPx;
   render::FrameDriver driver(fo);
+  // the window the viewer clicked goes out first, while the rest of its frame rasterises
+  driver.SetEarlyPart([&d](const render::RgbaImage& image, render::PixelRect changed) {
+    d.Publish(image, changed);
+  });
   if (d.app.init) {
     ServeContext context;
     context.title_font = driver.title_font();

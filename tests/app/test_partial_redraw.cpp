@@ -79,6 +79,20 @@ TEST_CASE("damage rectangles: merged ones cover the input and never overlap", "[
   }
 }
 
+TEST_CASE("damage rectangles: an L of two windows costs its cells, not its bounding box",
+          "[app][damage]") {
+  // two panels that touch at a corner and overlap by a few pixels (window borders)
+  const std::vector<PixelRect> in = {{0, 0, 400, 100}, {0, 96, 100, 400}};
+  const std::vector<PixelRect> out = render::MergeRects(in, render::kMaxDamageRects);
+  long long area = 0;
+  for (const PixelRect& r : out) area += static_cast<long long>(r.x1 - r.x0) * (r.y1 - r.y0);
+  CHECK(out.size() == 2);
+  // the union is 400 x 100 + 100 x 300 pixels; its 16-pixel cells add at most a row and a column
+  CHECK(area >= 400 * 100 + 100 * 300);
+  CHECK(area <= 400 * 112 + 112 * 300);
+  CHECK(area < 400 * 400 / 2);
+}
+
 TEST_CASE("partial redraw: every frame equals the frame drawn whole", "[app][damage]") {
   Host partial(true), whole(false);
   std::vector<render::InputEvent> script;

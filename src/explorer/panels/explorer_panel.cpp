@@ -13,6 +13,9 @@ void ExplorerPanel::Draw(app::PanelContext&) {
   ImVec4 grab = ImGui::GetStyleColorVec4(ImGuiCol_SliderGrab);
   grab.w *= 0.45f;
   ImGui::PushStyleColor(ImGuiCol_SliderGrab, grab);
+  // a change made by a panel drawn earlier in this frame (the iteration arrows) shows in this
+  // frame's later panels, not one frame late (the views are refreshed; cheap when unchanged)
+  session_.Update();
   DrawPanel({session_, session_.state(), session_.run(), ImGui::GetFontSize()});
   ImGui::PopStyleColor();
 }

@@ -3,7 +3,8 @@
 // thread).
 //
 // Every panel draws from the one session its ExplorerApp owns; ExplorerApp::Draw has already
-// run the session's frame (ExplorerSession::BeginFrame) when the panels draw. A panel's own
+// run the session's frame (ExplorerSession::BeginFrame) when the panels draw, and each panel
+// refreshes the session's views first (ExplorerSession::Update). A panel's own
 // scene state is empty: the whole view is the session's state ("shared.explorer").
 #pragma once
 

@@ -4,6 +4,7 @@
 // renders (with magnifiers, map, epsilon-greedy, player) without ImGui asserting.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 
 #include "explorer/explorer_model.h"
@@ -249,4 +250,90 @@ TEST_CASE("explorer: scene hosts: the explorer's for explorer scenes, an App's o
               .find("p.json: /panels/0/type: expected a panel type (gallery, "
                     "qslice)") != std::string::npos);
   }
+}
+
+TEST_CASE("explorer: an iteration click drawn clicked panel first equals the frame drawn whole",
+          "[explorer][damage]") {
+  // the remote display's pipelining (FrameDriver::SetEarlyPart): the window under the pointer
+  // is drawn, finished and handed out before the rest. Every early part and every capture
+  // must equal the same frame drawn whole, and the click's first frame must show the new
+  // iteration everywhere (panels drawn before the arrows included), not one frame late.
+  struct Host {
+    render::FrameDriver driver;
+    ExplorerApp app{ExplorerOptions{.run_dir = "default", .num_threads = 2}};
+    explicit Host(bool partial)
+        : driver([&] {
+            render::FrameDriverOptions o;
+            o.width = 1280;
+            o.height = 800;
+            o.partial_redraw = partial;
+            return o;
+          }()) {
+      app.state().slice.points = 600;
+      app.state().horizon = 200;
+      app.state().magnifier_points = 300;
+    }
+    void Frame() {
+      driver.Frame([&] { app.Draw(); });
+    }
+  };
+  Host early(true), whole(false);
+  struct Part {
+    render::PixelRect rect;
+    render::RgbaImage image;
+  };
+  std::vector<Part> parts;
+  early.driver.SetEarlyPart([&](const render::RgbaImage& image, render::PixelRect changed) {
+    parts.push_back({changed, image});
+  });
+  int frames = 0;
+  auto step = [&] {
+    // both sessions idle before each frame: the same results are in both (cache hits only
+    // once both iterations were visited)
+    REQUIRE(early.app.WaitIdle(60));
+    REQUIRE(whole.app.WaitIdle(60));
+    parts.clear();
+    early.Frame();
+    whole.Frame();
+    early.driver.Capture();
+    whole.driver.Capture();
+    ++frames;
+    const render::RgbaImage& a = early.driver.image();
+    const render::RgbaImage& b = whole.driver.image();
+    REQUIRE(a.pixels.size() == b.pixels.size());
+    if (a.pixels != b.pixels) {
+      const render::PixelRect d = render::ChangedRect(a, b);
+      FAIL("frame " << frames << " differs from the whole frame in [" << d.x0 << ", " << d.x1
+                    << ") x [" << d.y0 << ", " << d.y1 << ")");
+    }
+    for (const Part& p : parts) {
+      for (int y = p.rect.y0; y < p.rect.y1; ++y) {
+        REQUIRE(std::memcmp(p.image.At(p.rect.x0, y), b.At(p.rect.x0, y),
+                            static_cast<size_t>(p.rect.x1 - p.rect.x0) * 4) == 0);
+      }
+    }
+    return parts.size();
+  };
+  auto push = [&](const render::InputEvent& e) {
+    early.driver.input().Push(e);
+    whole.driver.input().Push(e);
+  };
+  for (int i = 0; i < 3; ++i) step();
+  const int first = early.app.state().iteration;
+  size_t early_parts = 0;
+  for (int click = 0; click < 4; ++click) {
+    const auto r =
+        early.app.session().hit_rects.at(click % 2 ? "iteration_prev" : "iteration_next");
+    push(render::InputEvent::MouseMove(r.cx(), r.cy()));
+    push(render::InputEvent::MouseButton(0, true));
+    for (int i = 0; i < 4; ++i) step();
+    push(render::InputEvent::MouseButton(0, false));
+    const std::string slice_before = early.app.session().slice().net_key;
+    early_parts += step();
+    CHECK(early.app.state().iteration == first + (click % 2 ? 0 : 1));
+    // the slice panel (drawn after the arrows' panel) took the new iteration in that frame
+    CHECK(early.app.session().slice().net_key != slice_before);
+    for (int i = 0; i < 6; ++i) early_parts += step();
+  }
+  CHECK(early_parts >= 2);  // the clicks after the first (cached results) drew in two passes
 }
