@@ -27,7 +27,7 @@ void DrawLegend(ImDrawList* dl, const PlotSpec& spec, const PlotState& st, const
     const bool vis = Visible(s, st);
     const ImU32 col = vis ? s.color.ToImU32() : IM_COL32(190, 190, 190, 255);
     const float cy = (r.y0 + r.y1) / 2;
-    const float sx0 = lg.x0 + lg.pad, sx1 = sx0 + lg.swatch_w;
+    const float sx0 = r.x0 + lg.pad, sx1 = sx0 + lg.swatch_w;
     const ImVec2 mid((sx0 + sx1) / 2, cy);
     switch (s.kind) {
       case SeriesKind::kScatter:
@@ -80,9 +80,9 @@ TitleShown DrawAxes(ImDrawList* dl, const PlotSpec& spec, const PlotLayout& L, I
         ImVec2(std::round((L.plot_x0 + L.plot_x1 - sz.x) / 2), L.y1 - std::round(0.5f * fs) - sz.y),
         ink, spec.x.label.c_str());
   }
-  if (!spec.y.label.empty()) {
-    AddVerticalText(dl, ImVec2(L.x0 + std::round(0.5f * fs) + fs / 2, (L.plot_y0 + L.plot_y1) / 2),
-                    ink, spec.y.label.c_str());
+  if (!L.y_label.empty()) {
+    AddVerticalText(dl, ImVec2(L.x0 + std::round(0.5f * fs) + fs / 2, L.y_label_cy), ink,
+                    L.y_label.c_str());
   }
   if (L.has_y2) {
     for (const Tick& t : L.y2ticks) {

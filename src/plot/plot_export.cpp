@@ -518,10 +518,8 @@ void VectorAxes(const VectorFrame& f, const PlotSpec& spec) {
     c.Text((L.plot_x0 + L.plot_x1) / 2, L.y1 - std::round(0.5 * fs) - fs + kAscentEm * em,
            spec.x.label, em, 0, false, kInk);
   }
-  if (!spec.y.label.empty()) {
-    c.Text(L.x0 + std::round(0.5 * fs) + fs / 2 + base, (L.plot_y0 + L.plot_y1) / 2, spec.y.label,
-           em, 0, true, kInk);
-  }
+  if (!L.y_label.empty())
+    c.Text(L.x0 + std::round(0.5 * fs) + fs / 2 + base, L.y_label_cy, L.y_label, em, 0, true, kInk);
   if (!spec.title.empty()) {
     c.Text((L.plot_x0 + L.plot_x1) / 2, L.y0 + std::round(0.5 * fs) + kAscentEm * 1.3 * em,
            spec.title, 1.3 * em, 0, false, kInk);
@@ -567,7 +565,7 @@ void VectorLegend(const VectorFrame& f, const PlotSpec& spec, const PlotState& s
     const Series& s = spec.series[r.series];
     const bool vis = s.name.empty() || !state.hidden.count(s.name);
     const Color col = vis ? s.color : kHiddenGrey;
-    const double cy = (r.y0 + r.y1) / 2, sx0 = lg.x0 + lg.pad, sx1 = sx0 + lg.swatch_w;
+    const double cy = (r.y0 + r.y1) / 2, sx0 = r.x0 + lg.pad, sx1 = sx0 + lg.swatch_w;
     const double stroke = std::max(0.25, s.line_width * f.unit);
     switch (s.kind) {
       case SeriesKind::kScatter:

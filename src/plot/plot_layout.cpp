@@ -72,29 +72,51 @@ LegendLayout LegendAt(const LegendLayout& shape, float x0, float y0) {
   l.y0 += dy;
   l.y1 += dy;
   for (auto& r : l.rows) {
+    r.x0 += dx;
+    r.x1 += dx;
     r.y0 += dy;
     r.y1 += dy;
   }
   return l;
 }
 
-// The legend's box at the origin: one row per named series, widest name plus the swatch.
-LegendLayout LegendShape(const PlotSpec& spec, float font_px, const MeasureText& measure) {
+// The legend's box at the origin: one row per named series, widest name plus the swatch; or,
+// with `line_width` > 0, the entries side by side in lines at most that wide.
+LegendLayout LegendShape(const PlotSpec& spec, float font_px, const MeasureText& measure,
+                         float line_width = 0) {
   LegendLayout l;
   const float fs = font_px;
   l.pad = std::round(0.4f * fs);
   l.row_h = std::round(1.3f * fs);
   l.swatch_w = std::round(1.6f * fs);
   float w = 0;
-  float y = l.pad;
+  float x = 0, y = l.pad;
   for (size_t i = 0; i < spec.series.size(); ++i) {
     if (spec.series[i].name.empty()) continue;
-    w = std::max(w, measure(spec.series[i].name));
-    l.rows.push_back({static_cast<int>(i), y, y + l.row_h});
-    y += l.row_h;
+    const float text = measure(spec.series[i].name);
+    if (line_width <= 0) {
+      w = std::max(w, text);
+      l.rows.push_back({static_cast<int>(i), 0, y, 0, y + l.row_h});
+      y += l.row_h;
+      continue;
+    }
+    const float entry = std::ceil(2 * l.pad + l.swatch_w + text);
+    if (x > 0 && x + entry + l.pad > line_width) {  // the next line
+      x = 0;
+      y += l.row_h;
+    }
+    l.rows.push_back({static_cast<int>(i), x, y, x + entry, y + l.row_h});
+    x += entry;
+    w = std::max(w, x);
   }
-  l.x1 = std::ceil(3 * l.pad + l.swatch_w + w);
-  l.y1 = y + l.pad;
+  if (line_width <= 0) {
+    l.x1 = std::ceil(3 * l.pad + l.swatch_w + w);
+    for (auto& r : l.rows) r.x1 = l.x1;
+    l.y1 = y + l.pad;
+  } else {
+    l.x1 = std::ceil(w + l.pad);
+    l.y1 = l.rows.empty() ? 0 : l.rows.back().y1 + l.pad;
+  }
   return l;
 }
 
@@ -225,24 +247,14 @@ std::string EllipsizeText(const std::string& text, float max_width, const Measur
   if (measure(text) <= max_width) return text;
   const std::string dots = "...";
   if (measure(dots) > max_width) return "";
-  // the longest prefix (whole UTF-8 characters) that fits with the dots: widths grow with the
-  // prefix, so bisect over the character boundaries
-  std::vector<size_t> cuts;
-  for (size_t i = 1; i < text.size(); ++i)
-    if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) cuts.push_back(i);
-  size_t lo = 0, hi = cuts.size();  // cuts[0, lo) fit; cuts[hi, ...) do not
-  while (lo < hi) {
-    const size_t mid = (lo + hi) / 2;
-    if (measure(text.substr(0, cuts[mid]) + dots) <= max_width) {
-      lo = mid + 1;
-    } else {
-      hi = mid;
-    }
+  // the longest prefix that ends before a space and fits with the dots (widths grow with the
+  // prefix): never a cut inside a word
+  size_t keep = 0;
+  for (size_t i = text.find(' '); i != std::string::npos; i = text.find(' ', i + 1)) {
+    if (measure(text.substr(0, i) + dots) > max_width) break;
+    keep = i;
   }
-  if (lo == 0) return dots;
-  std::string prefix = text.substr(0, cuts[lo - 1]);
-  const size_t space = prefix.find_last_of(' ');
-  if (space != std::string::npos && space >= prefix.size() / 2) prefix.resize(space);
+  std::string prefix = text.substr(0, keep);
   while (!prefix.empty() && (prefix.back() == ' ' || prefix.back() == ',' || prefix.back() == ':' ||
                              prefix.back() == '(' || prefix.back() == '-'))
     prefix.pop_back();
@@ -310,9 +322,13 @@ PlotLayout ComputePlotLayout(const PlotSpec& spec, const PlotLimits& limits, flo
 
 namespace {
 
+// Where LayoutWithLegend puts the legend: inside (kBest and the corners), to the right of the
+// data area, or in lines above it.
+enum class LegendSpot { kInside, kRight, kAbove };
+
 PlotLayout LayoutWithLegend(const PlotSpec& spec, const PlotState& state, float x0, float y0,
                             float x1, float y1, float font_px, const MeasureText& measure,
-                            bool force_outside, bool* legend_fits) {
+                            LegendSpot spot, bool* legend_fits) {
   const PlotLimits& limits = state.limits;
   PlotLayout L;
   L.x0 = x0;
@@ -333,11 +349,17 @@ PlotLayout LayoutWithLegend(const PlotSpec& spec, const PlotState& state, float 
   }
   L.has_y2 = HasRightAxis(spec);
   const bool want_legend = spec.legend && state.legend;
-  const LegendLayout legend_shape = LegendShape(spec, font_px, measure);
-  const bool legend_outside = want_legend && !legend_shape.rows.empty() &&
-                              (force_outside || spec.legend_place == LegendPlace::kOutsideRight);
+  const bool above = spot == LegendSpot::kAbove;
+  const LegendLayout legend_shape =
+      LegendShape(spec, font_px, measure, above ? std::max(1.0f, x1 - x0 - 2 * pad) : 0);
+  const bool has_entries = want_legend && !legend_shape.rows.empty();
+  const bool legend_outside =
+      has_entries && !above &&
+      (spot == LegendSpot::kRight || spec.legend_place == LegendPlace::kOutsideRight);
+  const bool legend_above = has_entries && above;
 
-  const float top = y0 + pad + (spec.title.empty() ? 0 : std::round(1.3f * font_px) + pad);
+  const float title_bottom = y0 + pad + (spec.title.empty() ? 0 : std::round(1.3f * font_px) + pad);
+  const float top = title_bottom + (legend_above ? legend_shape.y1 + pad : 0);
   const float bottom =
       y1 - pad - (spec.x.label.empty() ? 0 : font_px + pad) - font_px - L.tick_len - L.label_gap;
   const int max_y = std::max(2, static_cast<int>((bottom - top) / (2.2f * font_px)));
@@ -378,6 +400,15 @@ PlotLayout LayoutWithLegend(const PlotSpec& spec, const PlotState& state, float 
   L.plot_y0 = std::round(top);
   L.plot_y1 = std::round(std::max(bottom, top + 10));
 
+  if (!spec.y.label.empty()) {
+    const float data_h = L.plot_y1 - L.plot_y0, below = y1 - pad - L.plot_y0;
+    L.y_label = spec.y.label;
+    L.y_label_cy = (L.plot_y0 + L.plot_y1) / 2;
+    if (measure(L.y_label) > data_h) {
+      L.y_label = EllipsizeText(spec.y.label, below, measure);
+      L.y_label_cy = std::round(L.plot_y0 + std::max(data_h, measure(L.y_label)) / 2);
+    }
+  }
   L.xm = AxisMap{limits.x, spec.x.scale, L.plot_x0, L.plot_x1};
   L.ym = AxisMap{limits.y, spec.y.scale, L.plot_y1, L.plot_y0};
   if (L.has_y2) L.ym2 = AxisMap{state.y2_limits, spec.y2.scale, L.plot_y1, L.plot_y0};
@@ -409,6 +440,8 @@ PlotLayout LayoutWithLegend(const PlotSpec& spec, const PlotState& state, float 
                 cy = std::round((L.plot_y0 + L.plot_y1 - h) / 2);
     if (legend_outside) {
       L.legend = LegendAt(legend_shape, x1 - pad - w, L.plot_y0);
+    } else if (legend_above) {
+      L.legend = LegendAt(legend_shape, std::round((x0 + x1 - w) / 2), title_bottom);
     } else {
       // matplotlib's order of preference: upper right, upper left, lower left, lower right,
       // right, centre left, centre right, lower centre, upper centre, centre
@@ -452,15 +485,24 @@ PlotLayout LayoutWithLegend(const PlotSpec& spec, const PlotState& state, float 
 PlotLayout ComputePlotLayout(const PlotSpec& spec, const PlotState& state, float x0, float y0,
                              float x1, float y1, float font_px, const MeasureText& measure) {
   bool fits = true;
-  PlotLayout L = LayoutWithLegend(spec, state, x0, y0, x1, y1, font_px, measure, false, &fits);
-  // a legend larger than the data area goes outside, on the right, unless that leaves less
-  // than half the data area
-  // outside when it does not fit inside, or (kBestOrOutside) covers data wherever it goes
+  PlotLayout L =
+      LayoutWithLegend(spec, state, x0, y0, x1, y1, font_px, measure, LegendSpot::kInside, &fits);
+  // outside when it does not fit inside, or (kBestOrOutside) covers data wherever it goes: on
+  // the right unless that leaves less than half the width, or else in lines above the data
+  // area unless that leaves less than 40 % of the height
   const bool covers = spec.legend_place == LegendPlace::kBestOrOutside && L.legend.shown &&
                       L.legend.covered_points > 0;
   if (!fits || covers) {
-    PlotLayout out = LayoutWithLegend(spec, state, x0, y0, x1, y1, font_px, measure, true, &fits);
-    if (out.plot_x1 - out.plot_x0 >= 0.5f * (L.plot_x1 - L.plot_x0)) L = std::move(out);
+    for (const LegendSpot spot : {LegendSpot::kRight, LegendSpot::kAbove}) {
+      PlotLayout out = LayoutWithLegend(spec, state, x0, y0, x1, y1, font_px, measure, spot, &fits);
+      const float keep_w = spot == LegendSpot::kRight ? 0.5f : 1.0f;
+      const float keep_h = spot == LegendSpot::kAbove ? 0.4f : 1.0f;
+      if (out.plot_x1 - out.plot_x0 >= keep_w * (L.plot_x1 - L.plot_x0) &&
+          out.plot_y1 - out.plot_y0 >= keep_h * (L.plot_y1 - L.plot_y0)) {
+        L = std::move(out);
+        break;
+      }
+    }
   }
   return L;
 }

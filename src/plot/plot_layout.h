@@ -24,12 +24,14 @@ struct Tick {
 struct LegendLayout {
   bool shown = false;
   float x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // the box
-  float row_h = 0;                       // rows start at y0 + pad, one per entry
+  float row_h = 0;                       // rows start at y0 + pad
   float pad = 0;
   float swatch_w = 0;  // the line/marker sample left of each name
+  // One entry: a row of its own (a column of entries), or a place in a line of several (the
+  // legend above the data area).
   struct Row {
     int series;  // index into PlotSpec::series
-    float y0, y1;
+    float x0, y0, x1, y1;
   };
   std::vector<Row> rows;
   int covered_points = 0;  // data points and segments under the box (kBest minimises it)
@@ -47,6 +49,10 @@ struct PlotLayout {
   AxisMap ym2;
   std::vector<Tick> y2ticks;
   float y2label_x = 0;  // centre of the right axis's (rotated) label
+  // spec.y.label as drawn (rotated, left of the ticks): centred on the data area, or when
+  // longer, on the data area and the x axis below it, shortened when longer still
+  std::string y_label;
+  float y_label_cy = 0;
   LegendLayout legend;
   bool has_colorbar = false;
   int colorbar_series = -1;  // index of the heat map the colour bar shows
@@ -98,9 +104,10 @@ HoverReadout ComputeHoverReadout(const PlotSpec& spec, const std::set<std::strin
 int CountCovered(const PlotSpec& spec, const std::set<std::string>& hidden, const PlotLayout& L,
                  float x0, float y0, float x1, float y1);
 
-// `text` shortened to fit `max_width` (as `measure` measures it) with "..." at the end, cut after
-// a word when that keeps at least half of what fits; `text` itself when it fits, "" when not
-// even "..." fits.
+// `text` shortened to fit `max_width` (as `measure` measures it) with "..." at the end, cut
+// after a whole word, never inside one ("..." alone when not even the first word fits); `text`
+// itself when it fits, "" when not even "..." fits. The explorer's panel text and the plots'
+// titles and axis labels all use this rule.
 std::string EllipsizeText(const std::string& text, float max_width, const MeasureText& measure);
 
 // Every axis shows at least this many labelled ticks (a valid, finite range).

@@ -111,7 +111,7 @@ bool HandleLegendClick(const PlotSpec& spec, const PlotFrame& f, PlotState* st, 
   bool hit = false;
   if (!f.legend.shown) return false;
   for (const LegendLayout::Row& r : f.legend.rows) {
-    if (!MouseIn(f, ImVec2(f.legend.x0, r.y0), ImVec2(f.legend.x1, r.y1))) continue;
+    if (!MouseIn(f, ImVec2(r.x0, r.y0), ImVec2(r.x1, r.y1))) continue;
     const std::string& name = spec.series[r.series].name;
     if (st->hidden.count(name)) {
       st->hidden.erase(name);

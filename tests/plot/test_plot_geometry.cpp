@@ -403,7 +403,7 @@ TEST_CASE("the hover readout lists every series at the nearest point's x", "[plo
           .found);
 }
 
-TEST_CASE("EllipsizeText: fits, keeps words, marks the cut", "[plot][layout]") {
+TEST_CASE("EllipsizeText: fits, keeps whole words, marks the cut", "[plot][layout]") {
   const MeasureText measure = [](const std::string& s) { return 8.0f * s.size(); };
   const std::string title = "Retrained on the saved targets (boxes over seeds)";
   CHECK(EllipsizeText(title, 8.0f * title.size(), measure) == title);  // fits exactly
@@ -413,19 +413,23 @@ TEST_CASE("EllipsizeText: fits, keeps words, marks the cut", "[plot][layout]") {
     CHECK(measure(s) <= w);
     REQUIRE(s.size() >= 3);
     CHECK(s.substr(s.size() - 3) == "...");
-    CHECK(title.rfind(s.substr(0, s.size() - 3), 0) == 0);  // a prefix of the title
+    const std::string prefix = s.substr(0, s.size() - 3);
+    CHECK(title.rfind(prefix, 0) == 0);  // a prefix of the title
+    // ending with a whole word: the title goes on with a space or punctuation there
+    if (!prefix.empty())
+      CHECK(std::string(" ,:(-").find(title[prefix.size()]) != std::string::npos);
   }
-  // a cut after a word when that keeps at least half: "Retrained on the saved..."
   CHECK(EllipsizeText(title, 8.0f * 28, measure) == "Retrained on the saved...");
-  CHECK(EllipsizeText(title, 8.0f * 2, measure).empty());  // not even the dots
-  // UTF-8 characters stay whole
+  CHECK(EllipsizeText(title, 8.0f * 11, measure) == "...");  // "Retrained" does not fit
+  CHECK(EllipsizeText(title, 8.0f * 2, measure).empty());    // not even the dots
+  // UTF-8 words stay whole
   const MeasureText per_char = [](const std::string& s) {
     float n = 0;
     for (unsigned char c : s) n += (c & 0xC0) != 0x80 ? 8.0f : 0.0f;
     return n;
   };
-  const std::string greek = "\xce\xb8\xce\xb8\xce\xb8\xce\xb8\xce\xb8\xce\xb8";  // six thetas
-  CHECK(EllipsizeText(greek, 8.0f * 5, per_char) == "\xce\xb8\xce\xb8...");
+  const std::string greek = "\xce\xb8\xce\xb8 \xce\xb8\xce\xb8 \xce\xb8\xce\xb8";  // theta pairs
+  CHECK(EllipsizeText(greek, 8.0f * 7, per_char) == "\xce\xb8\xce\xb8...");
 }
 
 TEST_CASE("an axis with its own tick labels shows those inside the limits, in order",

@@ -5,6 +5,8 @@
 #include <cstdarg>
 #include <cstdio>
 
+#include "plot/plot_layout.h"
+
 namespace qscope::explorer {
 
 void ExplorerPanel::Draw(app::PanelContext&) {
@@ -41,21 +43,11 @@ void RecordItem(ExplorerSession& s, const std::string& name, float frame_width) 
 }
 
 void TextFitted(const std::string& text) {
-  const float avail = ImGui::GetContentRegionAvail().x;
-  if (ImGui::CalcTextSize(text.c_str()).x <= avail) {
-    ImGui::TextUnformatted(text.c_str());
-    return;
-  }
-  // the longest prefix ending at a word boundary that fits with "..."
-  const float dots = ImGui::CalcTextSize("...").x;
-  size_t keep = 0;
-  for (size_t i = text.find(' '); i != std::string::npos; i = text.find(' ', i + 1)) {
-    if (ImGui::CalcTextSize(text.c_str(), text.c_str() + i).x + dots > avail) break;
-    keep = i;
-  }
-  const std::string shown = keep == 0 ? std::string("...") : text.substr(0, keep) + "...";
-  ImGui::TextUnformatted(shown.c_str());
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text.c_str());
+  const std::string shown =
+      plot::EllipsizeText(text, ImGui::GetContentRegionAvail().x,
+                          [](const std::string& t) { return ImGui::CalcTextSize(t.c_str()).x; });
+  ImGui::TextUnformatted(shown.empty() ? "..." : shown.c_str());
+  if (shown != text && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text.c_str());
 }
 
 void SameLineOrWrap(float next_width) {
