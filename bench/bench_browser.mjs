@@ -1,6 +1,9 @@
 // Latency as a user sees it: mouse-up on the iteration arrow to the first changed pixels of the
-// performance plot on the canvas, in headless Debian chromium (playwright-core) through our page
-// (qscope serve's /qscope.html, noVNC's RFB module) at 1600x1000, with the breakdown:
+// performance plot on the canvas (the clicked panel's answer), and to the first changed pixels
+// of the slice plot (the new iteration's content, which the server sends after the clicked
+// window), in headless Debian chromium (playwright-core) through our page (qscope serve's
+// /qscope.html, noVNC's RFB module) at 1600x1000, with the server's CPU time per click (from
+// /proc) and the breakdown:
 //   server: frames (ImGui + GL submit) and capture (rasterise + read back + tile diff + copy),
 //     from /view/server_stats.json, per click; and split finer: frames that drew (partial
 //     redraw: only where the draw lists changed) and the pixels they drew, ImGui (the app's
@@ -17,7 +20,7 @@
 // The machine is shared: run it a few times and compare encodings within one run.
 // Exit 77 when chromium or playwright-core is missing.
 import { spawn } from 'node:child_process';
-import { existsSync, writeFileSync } from 'node:fs';
+import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import { createRequire } from 'node:module';
 
@@ -61,7 +64,13 @@ function startServer() {
     child.on('exit', () => done());
     child.kill('SIGTERM');
   });
-  return { url, stop };
+  // the server's CPU time (user + system, all threads) in ms, from /proc
+  const cpuMs = () => {
+    const f = readFileSync(`/proc/${child.pid}/stat`, 'utf8');
+    const fields = f.slice(f.lastIndexOf(')') + 2).split(' ');
+    return (Number(fields[11]) + Number(fields[12])) * 10;  // clock ticks of 10 ms
+  };
+  return { url, stop, cpuMs };
 }
 
 const quantile = (xs, q) => {
@@ -70,7 +79,7 @@ const quantile = (xs, q) => {
 };
 const median = (xs) => quantile(xs, 0.5);
 
-async function measure(browser, server, encoding) {
+async function measure(browser, server, encoding, cpuMs) {
   const context = await browser.newContext({ viewport: { width, height: height + barHeight } });
   const page = await context.newPage();
   const base = `http://127.0.0.1:${server.port}`;
@@ -133,6 +142,7 @@ async function measure(browser, server, encoding) {
     canvas.addEventListener('mouseup', () => { w.up = performance.now(); }, true);
   }, [[plot, slice].map((a) => a.slice(0, 4).map(Math.round))]);
   const stats0 = await (await page.request.get(`${base}/view/server_stats.json`)).json();
+  const cpu0 = cpuMs();
   const total = [], toBytes = [], decode = [], bytes = [], sliceTotal = [];
   let lost = 0;
   for (let i = 0; i < clicks; ++i) {
@@ -160,6 +170,7 @@ async function measure(browser, server, encoding) {
     total.push(r.total); sliceTotal.push(r.slice); toBytes.push(r.toBytes); decode.push(r.decode); bytes.push(r.bytes);
     await page.waitForTimeout(250);  // settling frames, background work of the new iteration
   }
+  const cpu1 = cpuMs();
   const stats1 = await (await page.request.get(`${base}/view/server_stats.json`)).json();
   await context.close();
   const per = (k) => (stats1[k] - stats0[k]) / clicks;
@@ -170,6 +181,7 @@ async function measure(browser, server, encoding) {
     slice_median_ms: median(sliceTotal), slice_p95_ms: quantile(sliceTotal, 0.95),
     to_first_bytes_ms: median(toBytes), browser_decode_ms: median(decode),
     bytes_per_click: median(bytes),
+    server_cpu_ms_per_click: (cpu1 - cpu0) / clicks,
     server_per_click: {
       frames: per('frames_rendered'), frame_ms: per('render_ms'), capture_ms: per('capture_ms'),
       rects: per('rects_marked'), pixels: per('pixels_marked'), rfb_bytes: per('bytes_to_viewers'),
@@ -189,7 +201,7 @@ const results = [];
 try {
   const s = await server.url;
   for (const encoding of encodingList) {
-    const r = await measure(browser, s, encoding);
+    const r = await measure(browser, s, encoding, server.cpuMs);
     results.push(r);
     if (r.median_ms === undefined) {
       console.log(`${encoding.padEnd(15)} no visible change within 15 s in ${r.lost} clicks`);
@@ -200,7 +212,7 @@ try {
       `  max ${r.max_ms.toFixed(1)} ms | slice plot: median ${r.slice_median_ms.toFixed(1)} ms` +
       `  p95 ${r.slice_p95_ms.toFixed(1)} ms | to first bytes ${r.to_first_bytes_ms.toFixed(1)} ms,` +
       ` browser decode ${r.browser_decode_ms.toFixed(1)} ms, ${Math.round(r.bytes_per_click / 1024)} KiB` +
-      ` | server per click: ${sp.frames.toFixed(1)} frames, ${sp.frame_ms.toFixed(1)} ms frame,` +
+      ` | server per click: ${r.server_cpu_ms_per_click.toFixed(0)} ms CPU, ${sp.frames.toFixed(1)} frames, ${sp.frame_ms.toFixed(1)} ms frame,` +
       ` ${sp.capture_ms.toFixed(1)} ms capture, ${sp.rects.toFixed(1)} rects, ${Math.round(sp.pixels / 1000)} kpx` +
       `\n${''.padEnd(15)} per click: ${sp.frames_drawn.toFixed(1)} frames drawn (${Math.round(sp.pixels_drawn / 1000)} kpx),` +
       ` imgui ${sp.imgui_ms.toFixed(1)} ms, gl ${sp.gl_ms.toFixed(1)} ms, raster+finish ${sp.finish_ms.toFixed(1)} ms,` +
