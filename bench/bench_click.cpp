@@ -16,21 +16,18 @@
 #include <string>
 #include <vector>
 
+#include "bench_timing.h"
 #include "explorer/explorer_session.h"
 #include "explorer/explorer_state.h"
 #include "explorer/panels/explorer_app.h"
 #include "render/frame_driver.h"
 
 using namespace qscope;
-using Clock = std::chrono::steady_clock;
+using bench::Clock;
+using bench::Median;
+using bench::Ms;
 
 namespace {
-double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
 // The window a draw list belongs to: its owner's name up to the first "##" or "/".
 std::string WindowOf(const ImDrawList* list) {
   std::string name = list->_OwnerName ? list->_OwnerName : "?";

@@ -13,22 +13,16 @@
 #include <thread>
 #include <vector>
 
+#include "bench_timing.h"
 #include "explorer/explorer_session.h"
 #include "explorer/explorer_state.h"
 #include "explorer/panels/explorer_app.h"
 #include "render/frame_driver.h"
 
 using namespace qscope;
-using Clock = std::chrono::steady_clock;
-
-namespace {
-double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-}  // namespace
+using bench::Clock;
+using bench::Median;
+using bench::Ms;
 
 int main(int argc, char** argv) {
   const int trials = argc > 1 ? std::atoi(argv[1]) : 7;
