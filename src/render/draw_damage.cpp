@@ -78,29 +78,29 @@ void DrawDamage::Capture(const ImDrawList& list, int width, int height, List* ou
   l.bounds = {};
   l.has_callback = false;
   l.commands.clear();
-  l.corners.clear();
   l.commands.reserve(list.CmdBuffer.Size);
-  l.corners.reserve(list.IdxBuffer.Size);
+  // never shrunk, so an unchanged list reuses it without clearing it
+  if (l.corners.size() < static_cast<size_t>(list.IdxBuffer.Size))
+    l.corners.resize(list.IdxBuffer.Size);
+  ImDrawVert* corners = l.corners.data();
+  size_t used = 0;
+  const size_t vertices = static_cast<size_t>(list.VtxBuffer.Size);
   for (const ImDrawCmd& c : list.CmdBuffer) {
     if (c.UserCallback) l.has_callback = true;
     if (c.ElemCount == 0 && !c.UserCallback) continue;  // draws nothing
-    Command cmd{c.ClipRect,
-                c.TextureId,
-                TextureContentGeneration(c.TextureId),
-                l.corners.size(),
-                0,
-                ScissorPixels(c.ClipRect, width, height),
+    Command cmd{c.ClipRect, c.TextureId, TextureContentGeneration(c.TextureId),
+                used,       0,           ScissorPixels(c.ClipRect, width, height),
                 {}};
     // the triangles' corners in drawing order, wherever the buffers keep them
+    const ImDrawIdx* idx = list.IdxBuffer.Data + c.IdxOffset;
+    const ImDrawVert* vtx = list.VtxBuffer.Data + c.VtxOffset;
     for (unsigned k = 0; k < c.ElemCount; ++k) {
-      const size_t vi = c.VtxOffset + list.IdxBuffer.Data[c.IdxOffset + k];
-      if (vi < static_cast<size_t>(list.VtxBuffer.Size))
-        l.corners.push_back(list.VtxBuffer.Data[vi]);
+      if (c.VtxOffset + idx[k] < vertices) corners[used++] = vtx[idx[k]];
     }
-    cmd.count = l.corners.size() - cmd.begin;
+    cmd.count = used - cmd.begin;
     // what the command can touch: its triangles' box in its scissor (windows' clip
     // rectangles often span the display); a callback may draw anywhere
-    cmd.box = c.UserCallback ? cmd.scissor : BoxOf(&l.corners[cmd.begin], cmd.count, cmd.scissor);
+    cmd.box = c.UserCallback ? cmd.scissor : BoxOf(corners + cmd.begin, cmd.count, cmd.scissor);
     l.bounds = UnionRect(l.bounds, cmd.box);
     l.commands.push_back(cmd);
   }
@@ -183,6 +183,18 @@ std::vector<PixelRect> DrawDamage::Update(const ImDrawData& draw_data, int width
   }
   if (everything) damage = {all};
   damage = MergeRects(std::move(damage), kMaxDamageRects);
+  // rectangles that fill most of their bounding box cost more as several (a command is
+  // submitted once per rectangle it meets, its triangles sorted among them) than the few
+  // pixels more of the box
+  if (damage.size() > 1) {
+    PixelRect box;
+    long long area = 0;
+    for (const PixelRect& r : damage) {
+      box = UnionRect(box, r);
+      area += static_cast<long long>(r.x1 - r.x0) * (r.y1 - r.y0);
+    }
+    if (area >= 0.75 * static_cast<double>(box.x1 - box.x0) * (box.y1 - box.y0)) damage = {box};
+  }
   previous_.swap(spare_);
   width_ = width;
   height_ = height;

@@ -53,7 +53,9 @@ class DrawDamage {
   };
   struct List {
     std::string owner;
-    std::vector<ImDrawVert> corners;  // every command's triangles, 3 corners each, in order
+    // every command's triangles, 3 corners each, in order (the commands say which part is in
+    // use; kept at its largest size from frame to frame)
+    std::vector<ImDrawVert> corners;
     std::vector<Command> commands;
     PixelRect bounds;  // union of the commands' boxes
     bool has_callback = false;
