@@ -287,9 +287,11 @@ TEST_CASE("explorer: an iteration click drawn clicked panel first equals the fra
     parts.push_back({changed, image});
   });
   int frames = 0;
+  // the first click to each iteration computes its views in the background, and a result can
+  // land in the middle of one session's frame and not the other's: the pictures are compared
+  // once both iterations were visited (cache hits, answered within the frame that asks)
+  bool compare = false;
   auto step = [&] {
-    // both sessions idle before each frame: the same results are in both (cache hits only
-    // once both iterations were visited)
     REQUIRE(early.app.WaitIdle(60));
     REQUIRE(whole.app.WaitIdle(60));
     parts.clear();
@@ -298,6 +300,7 @@ TEST_CASE("explorer: an iteration click drawn clicked panel first equals the fra
     early.driver.Capture();
     whole.driver.Capture();
     ++frames;
+    if (!compare) return size_t{0};
     const render::RgbaImage& a = early.driver.image();
     const render::RgbaImage& b = whole.driver.image();
     REQUIRE(a.pixels.size() == b.pixels.size());
@@ -321,7 +324,8 @@ TEST_CASE("explorer: an iteration click drawn clicked panel first equals the fra
   for (int i = 0; i < 3; ++i) step();
   const int first = early.app.state().iteration;
   size_t early_parts = 0;
-  for (int click = 0; click < 4; ++click) {
+  for (int click = 0; click < 6; ++click) {
+    compare = click >= 2;
     const auto r =
         early.app.session().hit_rects.at(click % 2 ? "iteration_prev" : "iteration_next");
     push(render::InputEvent::MouseMove(r.cx(), r.cy()));
@@ -335,5 +339,5 @@ TEST_CASE("explorer: an iteration click drawn clicked panel first equals the fra
     CHECK(early.app.session().slice().net_key != slice_before);
     for (int i = 0; i < 6; ++i) early_parts += step();
   }
-  CHECK(early_parts >= 2);  // the clicks after the first (cached results) drew in two passes
+  CHECK(early_parts >= 2);  // the compared clicks drew in two passes
 }
