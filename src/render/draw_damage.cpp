@@ -27,6 +27,13 @@ PixelRect ScissorPixels(const ImVec4& clip, int width, int height) {
           std::clamp(y1, 0, height)};
 }
 
+long long Area(PixelRect r) {
+  return r.Empty() ? 0 : static_cast<long long>(r.x1 - r.x0) * (r.y1 - r.y0);
+}
+bool Overlap(PixelRect a, PixelRect b) {
+  return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
+}
+
 }  // namespace
 
 void NoteTextureContentChanged(ImTextureID texture) { ++Generations()[texture]; }
@@ -191,9 +198,9 @@ std::vector<PixelRect> DrawDamage::Update(const ImDrawData& draw_data, int width
     long long area = 0;
     for (const PixelRect& r : damage) {
       box = UnionRect(box, r);
-      area += static_cast<long long>(r.x1 - r.x0) * (r.y1 - r.y0);
+      area += Area(r);
     }
-    if (area >= 0.75 * static_cast<double>(box.x1 - box.x0) * (box.y1 - box.y0)) damage = {box};
+    if (area >= 0.75 * static_cast<double>(Area(box))) damage = {box};
   }
   previous_.swap(spare_);
   width_ = width;
@@ -252,12 +259,6 @@ void DrawDamage::ClipTo(ImDrawData* draw_data, const std::vector<PixelRect>& rec
     commands.swap(clipped);
   }
 }
-
-namespace {
-long long Area(PixelRect r) {
-  return r.Empty() ? 0 : static_cast<long long>(r.x1 - r.x0) * (r.y1 - r.y0);
-}
-}  // namespace
 
 namespace {
 
@@ -323,12 +324,6 @@ struct CellSet {
   }
 };
 
-}  // namespace
-
-namespace {
-bool Overlap(PixelRect a, PixelRect b) {
-  return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
-}
 }  // namespace
 
 std::vector<PixelRect> MergeRects(std::vector<PixelRect> rects, size_t max_rects) {
